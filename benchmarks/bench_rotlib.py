@@ -1,0 +1,102 @@
+"""rotlib vs scipy.spatial.transform, side by side, in one run.
+
+Usage::
+
+    python benchmarks/bench_rotlib.py [--n 1000000] [--repeat 5]
+
+For each operation it prints the best-of-``repeat`` wall time for a batch of
+``n`` rotations and the latency of one call on a single input, for rotlib and
+for the nearest scipy equivalent, and the ratio scipy / rotlib (> 1 means
+rotlib is faster).  scipy's ``Rotation`` holds quaternions, so its rows
+include building the ``Rotation`` object, as a user's code would.
+"""
+
+import argparse
+import platform
+import timeit
+
+import numpy as np
+import scipy
+from scipy.spatial.transform import Rotation
+
+import rotlib as rl
+
+
+def _best(fn, number, repeat):
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+
+
+def _so3_numpy(R):
+    """The numpy idiom rotlib's is_rotation_matrix replaces (scipy has none)."""
+    eye = np.eye(3)
+    gram = np.abs(np.matmul(np.swapaxes(R, -1, -2), R) - eye).max(axis=(-2, -1))
+    return (gram <= 1e-9) & (np.linalg.det(R) > 0)
+
+
+def cases(n, rng):
+    angles = rng.uniform(-np.pi, np.pi, (n, 3))
+    angles[:, 1] /= 2
+    R = rl.euler_to_matrix(angles, "ZYX")
+    quat = rl.matrix_to_quat(R)
+    axis, angle = rl.matrix_to_axis_angle(R)
+    rotvec = rl.matrix_to_rotvec(R)
+    # name, rotlib call, scipy call, argument sets (batch, single)
+    return [
+        ("euler -> matrix (ZYX)",
+         lambda a: rl.euler_to_matrix(a, "ZYX"),
+         lambda a: Rotation.from_euler("ZYX", a).as_matrix(), angles),
+        ("matrix -> euler (ZYX)",
+         lambda m: rl.matrix_to_euler(m, "ZYX"),
+         lambda m: Rotation.from_matrix(m).as_euler("ZYX"), R),
+        ("axis-angle -> matrix",
+         lambda aa: rl.axis_angle_to_matrix(aa[0], aa[1]),
+         lambda aa: Rotation.from_rotvec(aa[0] * aa[1][..., None]).as_matrix(), (axis, angle)),
+        ("matrix -> axis-angle",
+         rl.matrix_to_axis_angle,
+         lambda m: (lambda v: (v, np.linalg.norm(v, axis=-1)))(Rotation.from_matrix(m).as_rotvec()), R),
+        ("rotvec -> matrix",
+         rl.rotvec_to_matrix,
+         lambda v: Rotation.from_rotvec(v).as_matrix(), rotvec),
+        ("matrix -> rotvec",
+         rl.matrix_to_rotvec,
+         lambda m: Rotation.from_matrix(m).as_rotvec(), R),
+        ("quaternion -> matrix",
+         rl.quat_to_matrix,
+         lambda q: Rotation.from_quat(q, scalar_first=True).as_matrix(), quat),
+        ("matrix -> quaternion",
+         rl.matrix_to_quat,
+         lambda m: Rotation.from_matrix(m).as_quat(scalar_first=True), R),
+        ("is_rotation_matrix (vs numpy idiom)",
+         rl.is_rotation_matrix, _so3_numpy, R),
+    ]
+
+
+def first(arg):
+    return tuple(a[0] for a in arg) if isinstance(arg, tuple) else arg[0]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=1_000_000, help="batch size")
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args()
+    rng = np.random.default_rng(0)
+    print(f"rotlib {rl.__version__}, scipy {scipy.__version__}, numpy {np.__version__}, "
+          f"Python {platform.python_version()}; batch of {args.n:,}, best of {args.repeat}\n")
+    header = (f"| {'operation':36} | {'rotlib batch':>12} | {'scipy batch':>12} | {'ratio':>6} "
+              f"| {'rotlib 1 call':>13} | {'scipy 1 call':>12} | {'ratio':>6} |")
+    print(header)
+    print("|" + "|".join("-" * (len(c)) for c in header.split("|")[1:-1]) + "|")
+    for name, ours, theirs, arg in cases(args.n, rng):
+        one = first(arg)
+        t_ours = _best(lambda: ours(arg), 1, args.repeat)
+        t_theirs = _best(lambda: theirs(arg), 1, args.repeat)
+        s_ours = _best(lambda: ours(one), 2000, args.repeat)
+        s_theirs = _best(lambda: theirs(one), 2000, args.repeat)
+        print(f"| {name:36} | {t_ours * 1e3:9.1f} ms | {t_theirs * 1e3:9.1f} ms | "
+              f"{t_theirs / t_ours:5.1f}x | {s_ours * 1e6:10.2f} us | {s_theirs * 1e6:9.2f} us | "
+              f"{s_theirs / s_ours:5.1f}x |")
+
+
+if __name__ == "__main__":
+    main()

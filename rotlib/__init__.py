@@ -1,0 +1,53 @@
+"""rotlib: exact, fast, batched rotations in 3-D, for the *Rotations in 3D* course.
+
+One module per representation:
+
+=============================  ==============================================
+:mod:`rotlib.matrix`           rotation matrices, SO(3) checks, composition
+:mod:`rotlib.euler`            Euler and fixed angles, all 24 conventions
+:mod:`rotlib.axis_angle`       equivalent angle-axis, Rodrigues' formula
+:mod:`rotlib.exponential`      exponential coordinates, hat and vee maps
+:mod:`rotlib.quaternion`       unit quaternions, scalar first (w, x, y, z)
+=============================  ==============================================
+
+Conventions, settled once: rotations are **active** (``R @ v`` rotates ``v``;
+the columns of ``R`` are the rotated frame's axes); the passive matrices of
+the Finite Rotations notes are ``passive_x/y/z`` = transposes.  Angles are
+radians unless ``degrees=True``.  Every function takes one input or any
+leading batch shape and returns float64 arrays.  Bad input raises a
+``ValueError`` that names the argument and says what is wrong; nothing is
+normalised unless the function or argument name says so.
+"""
+
+from .axis_angle import axis_angle_to_matrix, matrix_to_axis_angle
+from .euler import EULER_SEQUENCES, euler_to_matrix, is_gimbal_locked, matrix_to_euler
+from .exponential import matrix_to_rotvec, rotvec_to_matrix, skew, unskew
+from .matrix import (
+    NotARotationError,
+    check_rotation_matrix,
+    compose_body,
+    compose_fixed,
+    is_rotation_matrix,
+    nearest_rotation,
+    passive_x,
+    passive_y,
+    passive_z,
+    rot_2d,
+    rot_x,
+    rot_y,
+    rot_z,
+)
+from .quaternion import matrix_to_quat, quat_conjugate, quat_multiply, quat_to_matrix
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "NotARotationError",
+    "rot_x", "rot_y", "rot_z", "passive_x", "passive_y", "passive_z", "rot_2d",
+    "is_rotation_matrix", "check_rotation_matrix", "nearest_rotation",
+    "compose_fixed", "compose_body",
+    "EULER_SEQUENCES", "euler_to_matrix", "matrix_to_euler", "is_gimbal_locked",
+    "axis_angle_to_matrix", "matrix_to_axis_angle",
+    "skew", "unskew", "rotvec_to_matrix", "matrix_to_rotvec",
+    "quat_to_matrix", "matrix_to_quat", "quat_multiply", "quat_conjugate",
+]

@@ -1,0 +1,147 @@
+"""Run one kernel on a single rotation or on a batch.
+
+Every conversion in rotlib is written once, as a *kernel* that only uses
+arithmetic operators and the handful of functions a backend provides.  The
+kernel is then run by one of two backends:
+
+``SCALAR``
+    Python floats and :mod:`math`.  Used when the input is exactly one
+    rotation: numpy spends about a microsecond on every call on a 0-d array,
+    :mod:`math` about 50 ns, which is what makes a single call take a few
+    microseconds instead of tens.
+``ARRAY``
+    numpy arrays.  Used for any leading batch shape, evaluated in chunks of
+    :data:`CHUNK` items whose components are contiguous, so that the kernel's
+    temporaries stay in cache.
+
+:func:`evaluate` picks the backend, splits validated input into components,
+runs the kernel and packs its output components into ``batch + trailing``.
+"""
+
+import math
+
+import numpy as np
+
+__all__ = ["SCALAR", "ARRAY", "CHUNK", "evaluate"]
+
+
+def _sincos_degrees(x, floor, where, sin, cos):
+    """``(sin x, cos x)`` for ``x`` in degrees, exact at multiples of 90°.
+
+    The angle is reduced to ``r`` in [-45°, 45°] around the nearest multiple
+    ``q`` of 90° before converting to radians, so ``cos 90°`` is exactly 0
+    (``cos(pi / 2)`` is 6.1e-17) and ``sin 30°`` is 0.5 to the last bit.
+    """
+    q = floor(x / 90.0 + 0.5)
+    r = (x - 90.0 * q) * (math.pi / 180.0)
+    s, c = sin(r), cos(r)
+    quadrant = q % 4.0
+    # sin(r + q*90°), cos(r + q*90°) for q = 0, 1, 2, 3 (mod 4).
+    sin_x = where(quadrant == 0, s, where(quadrant == 1, c, where(quadrant == 2, -s, -c)))
+    cos_x = where(quadrant == 0, c, where(quadrant == 1, -s, where(quadrant == 2, -c, s)))
+    return sin_x + 0.0, cos_x + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
+class _Scalar:
+    """Kernel functions on Python floats."""
+
+    sin = staticmethod(math.sin)
+    cos = staticmethod(math.cos)
+    atan2 = staticmethod(math.atan2)
+    hypot = staticmethod(math.hypot)
+    sqrt = staticmethod(math.sqrt)
+    copysign = staticmethod(math.copysign)
+    floor = staticmethod(math.floor)
+
+    @staticmethod
+    def where(condition, a, b):
+        return a if condition else b
+
+    @staticmethod
+    def any(condition):
+        return bool(condition)
+
+    def sincos(self, x, degrees):
+        if degrees:
+            return _sincos_degrees(x, math.floor, self.where, math.sin, math.cos)
+        return math.sin(x), math.cos(x)
+
+
+class _Array:
+    """Kernel functions on numpy arrays (any batch shape)."""
+
+    sin = staticmethod(np.sin)
+    cos = staticmethod(np.cos)
+    atan2 = staticmethod(np.arctan2)
+    hypot = staticmethod(np.hypot)
+    sqrt = staticmethod(np.sqrt)
+    copysign = staticmethod(np.copysign)
+    floor = staticmethod(np.floor)
+    where = staticmethod(np.where)
+    any = staticmethod(np.any)
+
+    def sincos(self, x, degrees):
+        if degrees:
+            return _sincos_degrees(x, np.floor, np.where, np.sin, np.cos)
+        return np.sin(x), np.cos(x)
+
+
+SCALAR = _Scalar()
+ARRAY = _Array()
+
+
+# Batches are evaluated in chunks of this many items: each kernel makes tens
+# of temporaries, and at this size they stay in cache instead of costing a
+# fresh (page-faulted) allocation each.  Measured 2-3x faster than whole-batch
+# evaluation at a million rotations.
+CHUNK = 4096
+
+
+def evaluate(kernel, inputs, out_trailing, dtype=np.float64, args=()):
+    """Run ``kernel`` on one item or on a batch, in chunks, and pack its output.
+
+    Parameters
+    ----------
+    kernel : callable
+        ``kernel(backend, components, *args)`` returns a list of
+        ``prod(out_trailing)`` output components (floats, arrays, or bools).
+    inputs : list of (ndarray, tuple)
+        Validated float64 arrays with the trailing item shape of each.  Their
+        batch shapes must already be equal (broadcast by the caller).
+    out_trailing : tuple of int
+        Item shape of the output: ``()`` for a scalar per item.
+    dtype : numpy dtype, optional
+        ``np.float64`` or ``bool``.
+    args : tuple, optional
+        Extra arguments passed on to the kernel.
+
+    Returns
+    -------
+    ndarray of shape ``batch + out_trailing``, or a Python float/bool for one
+    item with ``out_trailing == ()``.
+    """
+    first, trailing = inputs[0]
+    batch = first.shape[: first.ndim - len(trailing)]
+    if not batch:
+        comps = [c for a, t in inputs for c in a.ravel().tolist()]
+        out = kernel(SCALAR, comps, *args)
+        if not out_trailing:
+            return dtype(out[0]) if dtype is bool else np.float64(out[0])
+        return np.array(out, dtype=dtype).reshape(out_trailing)
+    n = math.prod(batch)
+    flat = [a.reshape(n, math.prod(t)) for a, t in inputs]
+    size = math.prod(out_trailing)
+    result = np.empty((n, size), dtype=dtype)
+    # Components are written to contiguous rows, then transposed into place
+    # once per chunk: twice as fast as writing strided columns of `result`.
+    rows = np.empty((size, min(n, CHUNK)), dtype=dtype)
+    with np.errstate(invalid="ignore", divide="ignore"):  # NaN/inf are rejected or documented
+        for start in range(0, n, CHUNK):
+            stop = min(start + CHUNK, n)
+            # .T of a (chunk, k) block, copied: each component contiguous.
+            comps = [c for f in flat for c in np.ascontiguousarray(f[start:stop].T)]
+            block = rows[:, : stop - start]
+            for i, value in enumerate(kernel(ARRAY, comps, *args)):
+                block[i] = value
+            result[start:stop] = block.T
+    return result.reshape(batch + out_trailing)

@@ -1,0 +1,128 @@
+"""Input validation shared by every rotlib module.
+
+Every public function converts its inputs with :func:`as_float_array`, so a
+wrong shape, a non-numeric value, NaN or inf is reported the same way
+everywhere, naming the argument and what is wrong with it.
+"""
+
+import math
+
+import numpy as np
+
+from ._backend import evaluate
+
+__all__ = ["as_float_array", "check_tolerance", "check_norm", "index_of_first", "any_true", "all_true", "at_first", "first_value"]
+
+
+def _describe(trailing):
+    if not trailing:
+        return "a number or an array of numbers"
+    dims = "x".join(str(n) for n in trailing)
+    return f"shape (..., {', '.join(str(n) for n in trailing)}) (one {dims} item or a batch of them)"
+
+
+def as_float_array(x, name, trailing=(), error=ValueError):
+    """Return ``x`` as a float64 array whose last axes are ``trailing``.
+
+    Parameters
+    ----------
+    x : array_like
+        The user's input.
+    name : str
+        The argument's name, used in error messages.
+    trailing : tuple of int
+        Required shape of the last axes, e.g. ``(3, 3)`` for a matrix.
+    error : type
+        The exception class to raise (a subclass of ValueError).
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not numeric, has the wrong trailing shape, or contains
+        NaN or inf.  The message names the argument.
+    """
+    try:
+        a = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise error(f"{name} must contain real numbers; got {x!r} ({exc})") from None
+    k = len(trailing)
+    if a.ndim < k or a.shape[a.ndim - k:] != tuple(trailing):
+        raise error(f"{name} must have {_describe(trailing)}; got shape {a.shape}")
+    if a.ndim == k and a.size <= 16:
+        # One item: math.isfinite on a short list is ~10x cheaper than np.isfinite.
+        finite = all(map(math.isfinite, a.ravel().tolist()))
+    else:
+        finite = bool(np.isfinite(a).all())
+    if not finite:
+        bad = index_of_first(~np.isfinite(a))
+        raise error(f"{name} contains NaN or inf (first at index {bad}): {a[bad]!r}")
+    return a
+
+
+def check_tolerance(atol, name="atol"):
+    """Return ``atol`` as a float, or raise if it is not a finite number >= 0."""
+    try:
+        value = float(atol)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a non-negative number; got {atol!r}") from None
+    if not (value >= 0.0 and math.isfinite(value)):
+        raise ValueError(f"{name} must be a non-negative finite number; got {atol!r}")
+    return value
+
+
+def index_of_first(mask):
+    """The index (a tuple) of the first True entry of a boolean array."""
+    mask = np.asarray(mask)
+    return tuple(int(i) for i in np.unravel_index(int(np.argmax(mask)), mask.shape))
+
+
+def any_true(mask):
+    """``mask.any()`` for a batch mask, ``mask`` itself for one item (np.any costs ~2 µs)."""
+    if isinstance(mask, (bool, np.bool_)):
+        return bool(mask)
+    return bool(mask.any())
+
+
+def all_true(mask):
+    """``mask.all()`` for a batch mask, ``mask`` itself for one item."""
+    if isinstance(mask, (bool, np.bool_)):
+        return bool(mask)
+    return bool(mask.all())
+
+
+def at_first(mask):
+    """`` (at index (i, ...))`` naming the first True entry of a batch mask; ``""`` for one item."""
+    if isinstance(mask, (bool, np.bool_)):
+        return ""
+    return f" (at index {index_of_first(mask)})"
+
+
+def first_value(values, mask):
+    """The entry of ``values`` at the first True entry of ``mask`` (``values`` itself for one item)."""
+    if isinstance(mask, (bool, np.bool_)):
+        return float(values)
+    return float(np.asarray(values)[index_of_first(mask)])
+
+
+def _norm_kernel(backend, comps):
+    return [backend.sqrt(sum(c * c for c in comps))]
+
+
+def check_norm(a, name, what, zero_message, normalize, atol):
+    """Check that the vectors ``a`` (shape (..., n)) are nonzero and, unless
+    ``normalize``, of unit length within ``atol``; return their norms.
+
+    ``what`` completes "{name} must be ..." and ``zero_message`` completes
+    "{name} ... {zero_message}" in the error messages.
+    """
+    atol = check_tolerance(atol)
+    norm = evaluate(_norm_kernel, [(a, a.shape[-1:])], ())
+    zero = norm == 0.0
+    if any_true(zero):
+        raise ValueError(f"{name} is zero{at_first(zero)}: {zero_message}")
+    off = abs(norm - 1.0) > atol
+    if not normalize and any_true(off):
+        raise ValueError(f"{name} must be {what}{at_first(off)}: its norm is "
+                         f"{first_value(norm, off):.12g}; divide it by its norm or pass "
+                         "normalize=True")
+    return norm

@@ -1,0 +1,162 @@
+"""Exponential coordinates ω̂θ of rotations, and the so(3) hat and vee maps.
+
+Lynch & Park (§3.2.3) write a rotation as the matrix exponential of a
+skew-symmetric matrix: ``R = exp([ω̂]θ)``, where ``ω̂θ`` is a 3-vector (the
+*rotation vector*) whose direction is the axis and whose length is the angle.
+:func:`skew` is the hat map ℝ³ → so(3), ``[ω] v = ω × v``;
+:func:`unskew` is the vee map back.  The exponential is Rodrigues' formula
+(:mod:`rotlib.axis_angle`); the logarithm returns θ in [0, π].
+
+Near θ = 0 the axis ω̂ = ω / |ω| is ill-defined but the rotation vector is not:
+rotlib goes through the half-angle quaternion ``(cos(θ/2), sin(θ/2)/θ · ω)``,
+whose factor ``sin(θ/2)/θ`` has no cancellation for small θ, and back with
+``θ = 2 atan2(|v|, w)``, so both directions are accurate to rounding at θ = 0,
+near θ = π and everywhere between.  At θ = π, ``ω̂π`` and ``-ω̂π`` are the same
+rotation; rotlib returns the one whose largest-magnitude component is positive.
+"""
+
+import numpy as np
+
+from ._backend import evaluate
+from ._validate import any_true, as_float_array, at_first, check_tolerance, first_value
+from .axis_angle import axis_angle_kernel
+from .matrix import check_rotation_matrix
+from .quaternion import matrix_from_quat_kernel
+
+__all__ = ["skew", "unskew", "rotvec_to_matrix", "matrix_to_rotvec"]
+
+
+def _hat_kernel(backend, v):
+    x, y, z = v
+    return [0.0, -z, y, z, 0.0, -x, -y, x, 0.0]
+
+
+def skew(v):
+    r"""The skew-symmetric matrix :math:`[v]` with :math:`[v]\,u = v \times u` (hat map).
+
+    .. math::
+
+        [v] = \begin{bmatrix} 0 & -v_3 & v_2 \\ v_3 & 0 & -v_1 \\ -v_2 & v_1 & 0 \end{bmatrix}
+
+    (Lynch & Park eq. 3.30.)
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> skew([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]
+    array([-3.,  6., -3.])
+    """
+    return evaluate(_hat_kernel, [(as_float_array(v, "v", (3,)), (3,))], (3, 3))
+
+
+def _vee_kernel(backend, s):
+    """The vector of the skew part of S, and the largest |entry| of S + S^T (halved off the diagonal)."""
+    s00, s01, s02, s10, s11, s12, s20, s21, s22 = s
+    asym = abs(s00)
+    for e in (abs(s11), abs(s22), abs(s01 + s10), abs(s02 + s20), abs(s12 + s21)):
+        asym = backend.where(e > asym, e, asym)
+    return [(s21 - s12) * 0.5, (s02 - s20) * 0.5, (s10 - s01) * 0.5, asym]
+
+
+def unskew(S, atol=1e-9):
+    r"""The vector :math:`v` of a skew-symmetric matrix :math:`S = [v]` (vee map).
+
+    .. math:: v = \tfrac12\,(s_{32} - s_{23},\; s_{13} - s_{31},\; s_{21} - s_{12})
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 3, 3)
+        Must satisfy :math:`S^T = -S` to within ``atol`` in every entry.
+    atol : float, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        If ``S`` is not skew-symmetric (the message gives the worst entry of
+        ``S + S^T``).
+    """
+    atol = check_tolerance(atol)
+    out = evaluate(_vee_kernel, [(as_float_array(S, "S", (3, 3)), (3, 3))], (4,))
+    asym = out[..., 3]
+    off = asym > atol
+    if any_true(off):
+        raise ValueError(f"S must be skew-symmetric (S^T = -S){at_first(off)}: an entry of "
+                         f"S + S^T (or of its diagonal) is {first_value(asym, off):.3g}")
+    return out[..., :3]
+
+
+def _exp_kernel(backend, v, degrees):
+    x, y, z = v
+    theta = backend.sqrt(x * x + y * y + z * z)
+    half_sin, half_cos = backend.sincos(0.5 * theta, degrees)
+    nonzero = theta > 0.0
+    # sin(θ/2)/θ: the units of θ cancel against those of the vector.
+    f = backend.where(nonzero, half_sin / backend.where(nonzero, theta, 1.0), 0.0)
+    return matrix_from_quat_kernel(backend, [half_cos, f * x, f * y, f * z])
+
+
+def _log_kernel(backend, r):
+    kx, ky, kz, theta = axis_angle_kernel(backend, r)
+    return [kx * theta, ky * theta, kz * theta]
+
+
+def rotvec_to_matrix(rotvec, degrees=False):
+    r"""The rotation :math:`\exp([\hat\omega]\theta)` of exponential coordinates ω̂θ.
+
+    Lynch & Park eq. 3.51 (Rodrigues):
+
+    .. math::
+
+        \exp([\hat\omega]\theta) = I + \sin\theta\,[\hat\omega] + (1 - \cos\theta)\,[\hat\omega]^2,
+        \qquad \theta = \|\hat\omega\theta\|.
+
+    Evaluated through the quaternion :math:`(\cos\tfrac\theta2, \tfrac{\sin(\theta/2)}{\theta}\,\hat\omega\theta)`,
+    exact at θ = 0 and accurate for every θ (any length is accepted).
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (..., 3)
+        Axis times angle; the length in radians (degrees if ``degrees=True``).
+    degrees : bool, optional
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+    """
+    v = as_float_array(rotvec, "rotvec", (3,))
+    return evaluate(_exp_kernel, [(v, (3,))], (3, 3), args=(degrees,))
+
+
+def matrix_to_rotvec(R, degrees=False, atol=1e-9):
+    r"""Exponential coordinates ω̂θ of a rotation matrix (the matrix logarithm), θ in [0, π].
+
+    With the quaternion :math:`(w, \mathbf v)` of ``R``, :math:`\theta = 2\,\operatorname{atan2}(\|\mathbf v\|, w)`
+    and :math:`\hat\omega\theta = \theta\,\mathbf v / \|\mathbf v\|` (zero at the
+    identity).  This is Lynch & Park's Algorithm for the matrix logarithm
+    (§3.2.3.3) done without the case split at ``tr R = -1``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    degrees : bool, optional
+        Return the vector with its length in degrees.
+    atol : float, optional
+        Tolerance for checking that ``R`` is a rotation.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+    """
+    rotvec = evaluate(_log_kernel, [(check_rotation_matrix(R, atol), (3, 3))], (3,))
+    return np.rad2deg(rotvec) if degrees else rotvec
