@@ -1,0 +1,70 @@
+# Rotations in 3D: every set-up step lives here, so a fresh clone needs only
+# `make site` (build the course site) and `make test` (run every test).
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+VENDOR := book/_vendor/.complete
+PORT   ?= 8000
+JOBS   ?= 2
+
+.PHONY: help venv vendor site serve test test-fast chromium bench lab release grade clean
+
+help:
+	@echo "make site       build the course site into _build/html (warnings are errors)"
+	@echo "make serve      build, then serve it on http://127.0.0.1:$(PORT)"
+	@echo "make test       run every test (library, notebooks, book build, browser)"
+	@echo "make bench      rotlib vs scipy benchmark"
+	@echo "make lab        open the exercises in JupyterLab (student view)"
+	@echo "make clean      remove the built site and generated folders"
+
+# The virtual environment, with rotlib (editable) and the pinned book,
+# grader and test tool sets.
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[book,grader,test]'
+	@$(BIN)/jupyter-book --version | grep -q 'Jupyter Book *: *1\.' || \
+	  { echo "error: jupyter-book 1.x is required (2.x cannot build offline)"; exit 1; }
+	touch $@
+
+venv: $(STAMP)
+
+# MathJax, the ipywidgets HTML manager and RequireJS, served from the site
+# itself (fetched with `npm pack`, never committed).
+$(VENDOR): book/vendor.py | $(STAMP)
+	$(BIN)/python book/vendor.py
+
+vendor: $(VENDOR)
+
+site: $(STAMP) $(VENDOR)
+	$(BIN)/jupyter-book build . -W -n --keep-going
+
+serve: site
+	$(BIN)/python -m http.server --bind 127.0.0.1 --directory _build/html $(PORT)
+
+# Debian's Chromium for the browser tests (never Playwright's own download).
+chromium:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	  else \
+	    echo "error: the browser tests need Chromium: run 'sudo apt-get install -y chromium'"; exit 1; \
+	  fi; }
+
+test: $(STAMP) $(VENDOR) chromium
+	$(BIN)/python -m pytest
+
+# Library tests only: seconds, for the edit-test loop.
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest tests/rotlib
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_rotlib.py
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab exercises
+
+clean:
+	rm -rf _build book/_vendor

@@ -1,0 +1,63 @@
+# Jupyter Book 1 configuration for "Rotations in 3D".
+title: Rotations in 3D
+author: The Rotations in 3D course team
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - _build
+  - exercises
+  - autograder
+  - tests
+  - benchmarks
+  - README.md
+  - "**/.ipynb_checkpoints"
+  - book/_vendor
+
+execute:
+  execute_notebooks: cache
+  timeout: 120
+  allow_errors: false
+  stderr_output: error
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - linkify
+    - substitution
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: ""
+  thebe: false
+
+latex:
+  latex_documents:
+    targetname: rotations-in-3d.tex
+
+sphinx:
+  extra_extensions:
+    - sphinx_exercise
+    - sphinx_proof
+  config:
+    html_static_path: [book/_vendor]
+    mathjax_path: mathjax/tex-mml-chtml.js
+    nb_ipywidgets_js:
+      require.js: {}
+      html-manager/embed-amd.js: {}
+    html_show_copyright: true
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "({number})"
+    suppress_warnings: []

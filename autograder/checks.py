@@ -1,0 +1,193 @@
+"""The checks behind every graded test cell: one contract for students and graders.
+
+A test cell in an assignment is one call::
+
+    check("ch6.zyx_inverse.random", zyx_inverse)
+
+The string names a :class:`Task` (registered in ``autograder.tasks.<chapter>``),
+the remaining arguments are the student's objects the task examines (usually
+the function the student wrote, or a value).  A task is three plain functions:
+
+``cases(rng) -> list``
+    The inputs, as JSON data (nested lists of floats, strings, ...), drawn
+    from ``rng`` (seeded, so a grade can be reproduced) plus fixed edge cases
+    (gimbal lock, θ = 0 and π, the identity, half turns).
+``probe(objects, cases) -> list``
+    Evaluates the student's objects on the cases and returns the answers as
+    JSON data, one per case (``{"error": "..."}`` where the student's code
+    raised).  It is the only part that runs beside the student's code.
+``judge(cases, answers) -> Verdict``
+    Scores the answers by invariants against rotlib and names the mistake
+    (:mod:`autograder.diagnose`).  It never runs student code.
+
+Two ways of running a check:
+
+* **In a notebook** (the student working, ``nbgrader validate``): ``check``
+  runs all three in the kernel, prints the feedback, and raises
+  :class:`CheckFailed` unless the answers earn full marks.
+* **In the grader**: the sandboxed runner installs a *recorder* with
+  :func:`set_recorder`; ``check`` then only runs ``probe`` and hands the
+  answers to the recorder, which sends them out of the sandbox as data.  The
+  verdict is computed by ``judge`` in the grader's own process, where the
+  student's code cannot reach: monkeypatching numpy, rotlib, this module or
+  ``builtins`` in the notebook can change the answers it sends, never how
+  they are judged.
+"""
+
+import hashlib
+import importlib
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["Verdict", "Task", "CheckFailed", "register", "get_task", "seed_for",
+           "make_cases", "run_probe", "check", "set_recorder", "to_data"]
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of one check.
+
+    Attributes
+    ----------
+    fraction : float
+        Share of the test cell's points earned, in [0, 1].
+    message : str
+        Feedback for the student: what was checked and, if wrong, the mistake.
+    """
+
+    fraction: float
+    message: str
+
+    def __post_init__(self):
+        if not (isinstance(self.fraction, (int, float)) and 0.0 <= self.fraction <= 1.0):
+            raise ValueError(f"Verdict.fraction must be in [0, 1]; got {self.fraction!r}")
+
+
+@dataclass(frozen=True)
+class Task:
+    """One graded check; see the module notes for the three functions."""
+
+    id: str
+    cases: Callable
+    probe: Callable
+    judge: Callable
+    #: rotlib functions that do what the student is asked to write: the
+    #: grader flags a solution that calls them, and its probe refuses them.
+    forbidden: tuple = field(default=())
+
+
+class CheckFailed(AssertionError):
+    """Raised in a notebook when a check does not earn full marks."""
+
+
+_TASKS = {}
+_recorder = None
+
+
+def register(task):
+    """Add ``task`` to the registry (called by the ``autograder.tasks`` modules)."""
+    if task.id in _TASKS:
+        raise ValueError(f"task id {task.id!r} is registered twice")
+    _TASKS[task.id] = task
+    return task
+
+
+def get_task(task_id):
+    """The :class:`Task` named ``task_id``, importing ``autograder.tasks.<prefix>`` on demand."""
+    if not isinstance(task_id, str) or "." not in task_id:
+        raise ValueError(f"a check id looks like 'ch6.zyx_inverse.random'; got {task_id!r}")
+    if task_id not in _TASKS:
+        module = task_id.split(".", 1)[0]
+        try:
+            importlib.import_module(f"autograder.tasks.{module}")
+        except ModuleNotFoundError:
+            raise ValueError(f"no checks are defined for {module!r} (in {task_id!r})") from None
+    try:
+        return _TASKS[task_id]
+    except KeyError:
+        raise ValueError(f"unknown check id {task_id!r}") from None
+
+
+def seed_for(task_id, salt=""):
+    """A reproducible 64-bit seed for ``task_id`` (``salt``: e.g. the student id when grading)."""
+    digest = hashlib.sha256(f"{task_id}\0{salt}".encode()).digest()
+    return int.from_bytes(digest[:8], "little")
+
+
+def make_cases(task, seed):
+    """The task's cases for ``seed`` (the same on both sides of the sandbox)."""
+    return task.cases(np.random.default_rng(seed))
+
+
+def to_data(value):
+    """Turn a student's return value into JSON data: nested lists of floats.
+
+    Tuples and lists are kept as lists, numbers and arrays become floats, bools
+    stay bools.  Anything else is reported by type, so the judge can say "your
+    function returned a str".
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (list, tuple)):
+        return [to_data(v) for v in value]
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        return {"type": type(value).__name__}
+    data = array.tolist()
+    if isinstance(data, float) and not math.isfinite(data):
+        return {"nonfinite": repr(data)}
+    return data
+
+
+def run_probe(task, objects, cases):
+    """Run the task's probe; an exception in it becomes one error answer per case."""
+    try:
+        answers = task.probe(tuple(objects), cases)
+    except Exception as exc:  # the student's code may raise anything
+        message = f"{type(exc).__name__}: {exc}"[:500]
+        answers = [{"error": message} for _ in cases]
+    return answers
+
+
+def set_recorder(recorder):
+    """Install ``recorder(task_id, objects)`` (grader mode) or ``None`` (notebook mode).
+
+    The recorder draws the cases from its own seed, runs :func:`run_probe` and
+    sends the answers out; :func:`check` then returns without judging.
+    """
+    global _recorder
+    _recorder = recorder
+
+
+def check(task_id, *objects, seed=None):
+    """Check the student's ``objects`` against the task ``task_id``.
+
+    Parameters
+    ----------
+    task_id : str
+        The check id written in the test cell.
+    *objects
+        What the task examines (the student's function, value, ...).
+    seed : int, optional
+        Seed for the random cases; default: a fixed seed per task id.
+
+    Raises
+    ------
+    CheckFailed
+        In a notebook, when the answers do not earn full marks.
+    """
+    task = get_task(task_id)
+    if _recorder is not None:
+        # Grader mode: the seed is the grader's, the verdict is computed elsewhere.
+        _recorder(task_id, objects)
+        return None
+    cases = make_cases(task, seed_for(task_id) if seed is None else seed)
+    verdict = task.judge(cases, run_probe(task, objects, cases))
+    print(verdict.message)
+    if verdict.fraction < 1.0:
+        raise CheckFailed(f"{verdict.fraction:.0%} of the points: {verdict.message}")
+    return None

@@ -1,0 +1,1 @@
+"""The checks of each assignment: ``autograder.tasks.<chapter>`` registers its tasks."""
