@@ -2,7 +2,7 @@
 
 A test cell in an assignment is one call::
 
-    check("ch6.zyx_inverse.random", zyx_inverse)
+    check("ch6_inverse.zyx_inverse.random", zyx_inverse)
 
 The string names a :class:`Task` (registered in ``autograder.tasks.<chapter>``),
 the remaining arguments are the student's objects the task examines (usually
@@ -98,7 +98,7 @@ def register(task):
 def get_task(task_id):
     """The :class:`Task` named ``task_id``, importing ``autograder.tasks.<prefix>`` on demand."""
     if not isinstance(task_id, str) or "." not in task_id:
-        raise ValueError(f"a check id looks like 'ch6.zyx_inverse.random'; got {task_id!r}")
+        raise ValueError(f"a check id looks like 'ch6_inverse.zyx_inverse.random'; got {task_id!r}")
     if task_id not in _TASKS:
         module = task_id.split(".", 1)[0]
         try:
