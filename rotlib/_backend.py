@@ -30,7 +30,8 @@ def _sincos_degrees(x, floor, where, sin, cos):
 
     The angle is reduced to ``r`` in [-45°, 45°] around the nearest multiple
     ``q`` of 90° before converting to radians, so ``cos 90°`` is exactly 0
-    (``cos(pi / 2)`` is 6.1e-17) and ``sin 30°`` is 0.5 to the last bit.
+    (``cos(pi / 2)`` is 6.1e-17) and ``sin 180°`` exactly 0 (``sin(pi)`` is
+    1.2e-16), and large angles lose no accuracy to the reduction.
     """
     q = floor(x / 90.0 + 0.5)
     r = (x - 90.0 * q) * (math.pi / 180.0)
@@ -61,6 +62,11 @@ class _Scalar:
     def any(condition):
         return bool(condition)
 
+    @staticmethod
+    def pick_largest(keys, rows):
+        """The row whose key is largest (the first on a tie)."""
+        return rows[max(range(len(keys)), key=keys.__getitem__)]
+
     def sincos(self, x, degrees):
         if degrees:
             return _sincos_degrees(x, math.floor, self.where, math.sin, math.cos)
@@ -80,6 +86,16 @@ class _Array:
     where = staticmethod(np.where)
     any = staticmethod(np.any)
 
+    @staticmethod
+    def pick_largest(keys, rows):
+        """Per item, the row whose key is largest (the first on a tie)."""
+        largest, picked = keys[0], list(rows[0])
+        for key, row in zip(keys[1:], rows[1:]):
+            take = key > largest
+            largest = np.where(take, key, largest)
+            picked = [np.where(take, new, old) for new, old in zip(row, picked)]
+        return picked
+
     def sincos(self, x, degrees):
         if degrees:
             return _sincos_degrees(x, np.floor, np.where, np.sin, np.cos)
@@ -97,51 +113,72 @@ ARRAY = _Array()
 CHUNK = 4096
 
 
-def evaluate(kernel, inputs, out_trailing, dtype=np.float64, args=()):
+def _pack_one(values, shape, dtype):
+    if shape:
+        return np.array(values, dtype=dtype).reshape(shape)
+    # Python bool (prints as True, not np.True_); a float64 scalar
+    return bool(values[0]) if dtype is bool else np.float64(values[0])
+
+
+def evaluate(kernel, inputs, out_trailing, dtype=np.float64, args=(), extra=()):
     """Run ``kernel`` on one item or on a batch, in chunks, and pack its output.
 
     Parameters
     ----------
     kernel : callable
-        ``kernel(backend, components, *args)`` returns a list of
-        ``prod(out_trailing)`` output components (floats, arrays, or bools).
+        ``kernel(backend, components, *args)`` returns a list of output
+        components (floats, arrays, or bools): ``prod(out_trailing)`` for the
+        main output, then those of each ``extra`` output.
     inputs : list of (ndarray, tuple)
         Validated float64 arrays with the trailing item shape of each.  Their
         batch shapes must already be equal (broadcast by the caller).
     out_trailing : tuple of int
-        Item shape of the output: ``()`` for a scalar per item.
+        Item shape of the main output: ``()`` for a scalar per item.
     dtype : numpy dtype, optional
         ``np.float64`` or ``bool``.
     args : tuple, optional
         Extra arguments passed on to the kernel.
+    extra : sequence of (tuple, dtype), optional
+        Further outputs computed in the same pass (e.g. a validity flag).
 
     Returns
     -------
-    ndarray of shape ``batch + out_trailing``, or a Python float/bool for one
-    item with ``out_trailing == ()``.
+    ndarray of shape ``batch + out_trailing`` (a numpy scalar for one item
+    with ``out_trailing == ()``), or, with ``extra``, a list of such outputs.
     """
     first, trailing = inputs[0]
+    if first.ndim == len(trailing):  # one item: Python floats, no chunks
+        comps = (first.ravel().tolist() if len(inputs) == 1
+                 else [c for a, _ in inputs for c in a.ravel().tolist()])
+        values = kernel(SCALAR, comps, *args)
+        if not extra:
+            return _pack_one(values, out_trailing, dtype)
+        size = math.prod(out_trailing)
+        results = [_pack_one(values[:size], out_trailing, dtype)]
+        for shape, kind in extra:
+            results.append(_pack_one(values[size:size + math.prod(shape)], shape, kind))
+            size += math.prod(shape)
+        return results
     batch = first.shape[: first.ndim - len(trailing)]
-    if not batch:
-        comps = [c for a, t in inputs for c in a.ravel().tolist()]
-        out = kernel(SCALAR, comps, *args)
-        if not out_trailing:
-            return dtype(out[0]) if dtype is bool else np.float64(out[0])
-        return np.array(out, dtype=dtype).reshape(out_trailing)
+    outputs = [(tuple(out_trailing), dtype)] + [(tuple(t), d) for t, d in extra]
     n = math.prod(batch)
     flat = [a.reshape(n, math.prod(t)) for a, t in inputs]
-    size = math.prod(out_trailing)
-    result = np.empty((n, size), dtype=dtype)
+    results = [np.empty((n, math.prod(shape)), dtype=kind) for shape, kind in outputs]
     # Components are written to contiguous rows, then transposed into place
-    # once per chunk: twice as fast as writing strided columns of `result`.
-    rows = np.empty((size, min(n, CHUNK)), dtype=dtype)
-    with np.errstate(invalid="ignore", divide="ignore"):  # NaN/inf are rejected or documented
+    # once per chunk: twice as fast as writing strided columns of the result.
+    rows = [np.empty((r.shape[1], min(n, CHUNK)), dtype=r.dtype) for r in results]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        # Inputs are validated before or checked after (non-rotations, zero
+        # axes): intermediate NaN/inf from rejected items must not warn.
         for start in range(0, n, CHUNK):
             stop = min(start + CHUNK, n)
             # .T of a (chunk, k) block, copied: each component contiguous.
             comps = [c for f in flat for c in np.ascontiguousarray(f[start:stop].T)]
-            block = rows[:, : stop - start]
-            for i, value in enumerate(kernel(ARRAY, comps, *args)):
-                block[i] = value
-            result[start:stop] = block.T
-    return result.reshape(batch + out_trailing)
+            values = iter(kernel(ARRAY, comps, *args))
+            for result, row in zip(results, rows):
+                block = row[:, : stop - start]
+                for j in range(block.shape[0]):
+                    block[j] = next(values)
+                result[start:stop] = block.T
+    shaped = [r.reshape(batch + shape) for r, (shape, _) in zip(results, outputs)]
+    return shaped if extra else shaped[0]

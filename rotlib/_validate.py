@@ -11,7 +11,7 @@ import numpy as np
 
 from ._backend import evaluate
 
-__all__ = ["as_float_array", "check_tolerance", "check_norm", "index_of_first", "any_true", "all_true", "at_first", "first_value"]
+__all__ = ["as_float_array", "check_tolerance", "check_norm", "evaluate_on_unit_vectors", "index_of_first", "any_true", "all_true", "at_first", "first_value"]
 
 
 def _describe(trailing):
@@ -108,15 +108,7 @@ def _norm_kernel(backend, comps):
     return [backend.sqrt(sum(c * c for c in comps))]
 
 
-def check_norm(a, name, what, zero_message, normalize, atol):
-    """Check that the vectors ``a`` (shape (..., n)) are nonzero and, unless
-    ``normalize``, of unit length within ``atol``; return their norms.
-
-    ``what`` completes "{name} must be ..." and ``zero_message`` completes
-    "{name} ... {zero_message}" in the error messages.
-    """
-    atol = check_tolerance(atol)
-    norm = evaluate(_norm_kernel, [(a, a.shape[-1:])], ())
+def _raise_unless_unit(norm, name, what, zero_message, normalize, atol):
     zero = norm == 0.0
     if any_true(zero):
         raise ValueError(f"{name} is zero{at_first(zero)}: {zero_message}")
@@ -125,4 +117,38 @@ def check_norm(a, name, what, zero_message, normalize, atol):
         raise ValueError(f"{name} must be {what}{at_first(off)}: its norm is "
                          f"{first_value(norm, off):.12g}; divide it by its norm or pass "
                          "normalize=True")
-    return norm
+
+
+def check_norm(a, name, what, zero_message, normalize, atol):
+    """Check that the vectors ``a`` (shape (..., n)) are nonzero and, unless
+    ``normalize``, of unit length within ``atol``.
+
+    ``what`` completes "{name} must be ..." and ``zero_message`` completes
+    "{name} is zero: ..." in the error messages.
+    """
+    atol = check_tolerance(atol)
+    norm = evaluate(_norm_kernel, [(a, a.shape[-1:])], ())
+    _raise_unless_unit(norm, name, what, zero_message, normalize, atol)
+
+
+def _with_norm(backend, comps, kernel, n, args):
+    return kernel(backend, comps, *args) + _norm_kernel(backend, comps[:n])
+
+
+def evaluate_on_unit_vectors(kernel, inputs, out_trailing, args, checks):
+    """Run ``kernel`` like :func:`evaluate`, after :func:`check_norm` on ``inputs[0]``.
+
+    ``checks`` holds the remaining arguments of :func:`check_norm` (name,
+    what, zero_message, normalize, atol).  The norms are computed in the
+    kernel's own pass over memory.
+    """
+    name, what, zero_message, normalize, atol = checks
+    atol = check_tolerance(atol)
+    vectors, trailing = inputs[0]
+    try:
+        out, norm = evaluate(_with_norm, inputs, out_trailing, args=(kernel, trailing[0], args),
+                             extra=[((), np.float64)])
+    except ZeroDivisionError:  # one zero vector, in the math module
+        norm = 0.0
+    _raise_unless_unit(norm, name, what, zero_message, normalize, atol)
+    return out

@@ -27,9 +27,8 @@ The inverse goes through the quaternion (:mod:`rotlib.quaternion`) and
 
 import numpy as np
 
-from ._backend import evaluate
-from ._validate import as_float_array, check_norm
-from .matrix import check_rotation_matrix
+from ._validate import as_float_array, evaluate_on_unit_vectors
+from .matrix import evaluate_on_rotations
 from .quaternion import quat_from_matrix_kernel
 
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
@@ -43,8 +42,7 @@ def _rodrigues_kernel(backend, c, degrees):
     norm = backend.sqrt(kx * kx + ky * ky + kz * kz)
     kx, ky, kz = kx / norm, ky / norm, kz / norm
     s, c = backend.sincos(theta, degrees)
-    sh, _ = backend.sincos(theta * 0.5, degrees)
-    v = 2.0 * sh * sh  # 1 - cos θ without cancellation near θ = 0
+    v = 1.0 - c
     return [kx * kx * v + c, kx * ky * v - kz * s, kx * kz * v + ky * s,
             kx * ky * v + kz * s, ky * ky * v + c, ky * kz * v - kx * s,
             kx * kz * v - ky * s, ky * kz * v + kx * s, kz * kz * v + c]
@@ -65,7 +63,7 @@ def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9)
         \end{bmatrix}
 
     the same matrix as Lynch & Park's :math:`\mathrm{Rot}(\hat\omega, \theta)`
-    (§3.2.3).  :math:`v\theta` is computed as :math:`2\sin^2(\theta/2)`.
+    (§3.2.3).
 
     Parameters
     ----------
@@ -98,12 +96,12 @@ def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9)
     """
     k = as_float_array(axis, "axis", (3,))
     theta = as_float_array(angle, "angle")
-    check_norm(k, "axis", "a unit vector", "a rotation axis must have a direction",
-               normalize, atol)
     if k.shape[:-1] != theta.shape:
         batch = np.broadcast_shapes(k.shape[:-1], theta.shape)
         k, theta = np.broadcast_to(k, batch + (3,)), np.broadcast_to(theta, batch)
-    return evaluate(_rodrigues_kernel, [(k, (3,)), (theta, ())], (3, 3), args=(degrees,))
+    checks = ("axis", "a unit vector", "a rotation axis must have a direction", normalize, atol)
+    return evaluate_on_unit_vectors(_rodrigues_kernel, [(k, (3,)), (theta, ())], (3, 3),
+                                    (degrees,), checks)
 
 
 def axis_angle_kernel(backend, r):
@@ -157,6 +155,6 @@ def matrix_to_axis_angle(R, degrees=False, atol=1e-9):
     >>> axis, round(angle, 12)
     (array([ 0., -1.,  0.]), 30.0)
     """
-    out = evaluate(axis_angle_kernel, [(check_rotation_matrix(R, atol), (3, 3))], (4,))
+    out = evaluate_on_rotations(axis_angle_kernel, R, atol, (4,))
     axis, angle = out[..., :3], out[..., 3]
     return axis, (np.rad2deg(angle) if degrees else angle)

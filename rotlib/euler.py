@@ -60,7 +60,7 @@ import numpy as np
 
 from ._backend import evaluate
 from ._validate import as_float_array
-from .matrix import check_rotation_matrix
+from .matrix import evaluate_on_rotations
 
 __all__ = ["euler_to_matrix", "matrix_to_euler", "is_gimbal_locked", "EULER_SEQUENCES"]
 
@@ -288,8 +288,7 @@ def matrix_to_euler(R, seq, degrees=False, atol=1e-9):
     array([ 0., 90., 20.])
     """
     conv = _sequence(seq)
-    a = check_rotation_matrix(R, atol)
-    angles = evaluate(_inverse_kernel, [(a, (3, 3))], (3,), args=(conv,))
+    angles = evaluate_on_rotations(_inverse_kernel, R, atol, (3,), args=(conv,))
     return np.rad2deg(angles) if degrees else angles
 
 
@@ -331,5 +330,4 @@ def is_gimbal_locked(R, seq, tol=1e-6, degrees=False, atol=1e-9):
     if tol < 0:
         raise ValueError(f"tol must be >= 0; got {tol}")
     limit = math.sin(min(math.radians(tol) if degrees else tol, math.pi / 2))
-    a = check_rotation_matrix(R, atol)
-    return evaluate(_lock_kernel, [(a, (3, 3))], (), bool, (conv, limit))
+    return evaluate_on_rotations(_lock_kernel, R, atol, (), args=(conv, limit), dtype=bool)

@@ -20,7 +20,7 @@ import numpy as np
 from ._backend import evaluate
 from ._validate import any_true, as_float_array, at_first, check_tolerance, first_value
 from .axis_angle import axis_angle_kernel
-from .matrix import check_rotation_matrix
+from .matrix import evaluate_on_rotations
 from .quaternion import matrix_from_quat_kernel
 
 __all__ = ["skew", "unskew", "rotvec_to_matrix", "matrix_to_rotvec"]
@@ -158,5 +158,5 @@ def matrix_to_rotvec(R, degrees=False, atol=1e-9):
     -------
     ndarray, shape (..., 3)
     """
-    rotvec = evaluate(_log_kernel, [(check_rotation_matrix(R, atol), (3, 3))], (3,))
+    rotvec = evaluate_on_rotations(_log_kernel, R, atol, (3,))
     return np.rad2deg(rotvec) if degrees else rotvec

@@ -281,12 +281,29 @@ def _diagnose(M, atol):
             problems.append(f"columns {i} and {j} are not orthogonal (dot product {d:.3g})")
     det = float(np.linalg.det(M))
     if det <= 0.0:
-        if not problems:
+        if not problems and det < 0.0:
             problems.append(f"det = {det:.6g}: it is a reflection (a left-handed frame), "
                             "not a rotation; a rotation has det = +1")
         else:
             problems.append(f"det = {det:.6g}, not +1")
+    if not problems:  # only when a huge atol accepted a matrix the conversion cannot handle
+        problems.append(f"it is too far from a rotation to convert (atol={atol:g} is too loose)")
     return "; ".join(problems)
+
+
+def _raise_unless_all(ok, a, atol, name):
+    """Raise NotARotationError describing the first matrix of ``a`` where ``ok`` is False."""
+    if all_true(ok):
+        return
+    if a.ndim > 2:
+        bad = ~np.asarray(ok)
+        first = index_of_first(bad)
+        where = f"{name}[{', '.join(map(str, first))}]"
+        count = f" ({int(bad.sum())} of {bad.size} fail; the first is shown)"
+        M = a[first]
+    else:
+        where, count, M = name, "", a
+    raise NotARotationError(f"{where} is not a rotation matrix{count}: {_diagnose(M, atol)}")
 
 
 def check_rotation_matrix(R, atol=1e-9, name="R"):
@@ -323,18 +340,31 @@ def check_rotation_matrix(R, atol=1e-9, name="R"):
     """
     atol = check_tolerance(atol)
     a = as_float_array(R, name, (3, 3), error=NotARotationError)
-    ok = evaluate(_so3_kernel, [(a, (3, 3))], (), bool, (atol,))
-    if not all_true(ok):
-        if a.ndim > 2:
-            bad = ~np.asarray(ok)
-            first = index_of_first(bad)
-            where = f"{name}[{', '.join(map(str, first))}]"
-            count = f" ({int(bad.sum())} of {bad.size} fail; the first is shown)"
-            M = a[first]
-        else:
-            where, count, M = name, "", a
-        raise NotARotationError(f"{where} is not a rotation matrix{count}: {_diagnose(M, atol)}")
+    _raise_unless_all(evaluate(_so3_kernel, [(a, (3, 3))], (), bool, (atol,)), a, atol, name)
     return a
+
+
+def _with_so3_test(backend, r, kernel, atol, args):
+    return kernel(backend, r, *args) + _so3_kernel(backend, r, atol)
+
+
+def evaluate_on_rotations(kernel, R, atol, out_trailing, args=(), dtype=np.float64, name="R"):
+    """Run ``kernel(backend, r, *args)`` on rotation matrices ``R``, checked first.
+
+    The check is that of :func:`check_rotation_matrix`, computed in the same
+    pass as the kernel, so the entries are read from memory once; the
+    kernel's results are discarded if any matrix fails.
+    """
+    atol = check_tolerance(atol)
+    a = as_float_array(R, name, (3, 3), error=NotARotationError)
+    try:
+        out, ok = evaluate(_with_so3_test, [(a, (3, 3))], out_trailing, dtype,
+                           (kernel, atol, args), extra=[((), bool)])
+    except (ValueError, ZeroDivisionError):
+        # Only the math module raises (one matrix), and only on input far from SO(3).
+        ok = False
+    _raise_unless_all(ok, a, atol, name)
+    return out
 
 
 def nearest_rotation(M):

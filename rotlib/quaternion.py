@@ -34,8 +34,8 @@ Guidance, Control, and Dynamics* 31(2), 440-442.
 import numpy as np
 
 from ._backend import evaluate
-from ._validate import as_float_array, check_norm
-from .matrix import check_rotation_matrix
+from ._validate import as_float_array, check_norm, evaluate_on_unit_vectors
+from .matrix import evaluate_on_rotations
 
 __all__ = ["quat_to_matrix", "matrix_to_quat", "quat_multiply", "quat_conjugate"]
 
@@ -59,11 +59,7 @@ def quat_from_matrix_kernel(backend, r):
                1.0 - r00 + r11 - r22, 1.0 - r00 - r11 + r22)
     rows = ((squares[0], u0, u1, u2), (u0, squares[1], s01, s02),
             (u1, s01, squares[2], s12), (u2, s02, s12, squares[3]))
-    largest, q = squares[0], rows[0]
-    for square, row in zip(squares[1:], rows[1:]):
-        take = square > largest
-        largest = backend.where(take, square, largest)
-        q = [backend.where(take, new, old) for new, old in zip(row, q)]
+    q = backend.pick_largest(squares, rows)
     w, x, y, z = q
     inv_norm = 1.0 / backend.sqrt(w * w + x * x + y * y + z * z)
     signed = backend.copysign(inv_norm, w)  # makes w >= 0
@@ -89,11 +85,13 @@ def matrix_from_quat_kernel(backend, q):
             xz - wy, yz + wx, 1.0 - (xx + yy)]
 
 
+_QUATERNION_CHECKS = ("a unit quaternion (w, x, y, z)", "a zero quaternion is no rotation")
+
+
 def _quaternions(q, name, normalize, atol):
     """Validated float array of quaternions (unit norm unless ``normalize``)."""
     a = as_float_array(q, name, (4,))
-    check_norm(a, name, "a unit quaternion (w, x, y, z)", "a zero quaternion is no rotation",
-               normalize, atol)
+    check_norm(a, name, *_QUATERNION_CHECKS, normalize, atol)
     return a
 
 
@@ -131,8 +129,9 @@ def quat_to_matrix(q, normalize=False, atol=1e-9):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    a = _quaternions(q, "q", normalize, atol)
-    return evaluate(matrix_from_quat_kernel, [(a, (4,))], (3, 3))
+    a = as_float_array(q, "q", (4,))
+    return evaluate_on_unit_vectors(matrix_from_quat_kernel, [(a, (4,))], (3, 3), (),
+                                    ("q", *_QUATERNION_CHECKS, normalize, atol))
 
 
 def matrix_to_quat(R, atol=1e-9):
@@ -169,7 +168,7 @@ def matrix_to_quat(R, atol=1e-9):
     NotARotationError
         If ``R`` is not a rotation matrix (the message says why).
     """
-    return evaluate(quat_from_matrix_kernel, [(check_rotation_matrix(R, atol), (3, 3))], (4,))
+    return evaluate_on_rotations(quat_from_matrix_kernel, R, atol, (4,))
 
 
 def _hamilton_kernel(backend, c):
