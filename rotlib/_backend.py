@@ -115,6 +115,8 @@ CHUNK = 4096
 
 def _pack_one(values, shape, dtype):
     if shape:
+        if dtype is not bool:
+            values = [v + 0.0 for v in values]  # -0.0 -> 0.0: printed results stay clean
         return np.array(values, dtype=dtype).reshape(shape)
     # Python bool (prints as True, not np.True_); a float64 scalar
     return bool(values[0]) if dtype is bool else np.float64(values[0])
@@ -179,6 +181,8 @@ def evaluate(kernel, inputs, out_trailing, dtype=np.float64, args=(), extra=()):
                 block = row[:, : stop - start]
                 for j in range(block.shape[0]):
                     block[j] = next(values)
+                if block.dtype != bool:
+                    block += 0.0  # -0.0 -> 0.0, as for one item
                 result[start:stop] = block.T
     shaped = [r.reshape(batch + shape) for r, (shape, _) in zip(results, outputs)]
     return shaped if extra else shaped[0]

@@ -34,7 +34,7 @@ from .quaternion import quat_from_matrix_kernel
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
 
 
-def _rodrigues_kernel(backend, c, degrees):
+def rodrigues_kernel(backend, c, degrees):
     """Row-major entries of Rodrigues' formula for the axis (kx, ky, kz) / |k|."""
     kx, ky, kz, theta = c
     # Within atol of unit length (or normalize=True): divide by the norm so the
@@ -97,10 +97,14 @@ def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9)
     k = as_float_array(axis, "axis", (3,))
     theta = as_float_array(angle, "angle")
     if k.shape[:-1] != theta.shape:
-        batch = np.broadcast_shapes(k.shape[:-1], theta.shape)
+        try:
+            batch = np.broadcast_shapes(k.shape[:-1], theta.shape)
+        except ValueError:
+            raise ValueError(f"axis (batch shape {k.shape[:-1]}) and angle (shape {theta.shape}) "
+                             "do not broadcast together") from None
         k, theta = np.broadcast_to(k, batch + (3,)), np.broadcast_to(theta, batch)
     checks = ("axis", "a unit vector", "a rotation axis must have a direction", normalize, atol)
-    return evaluate_on_unit_vectors(_rodrigues_kernel, [(k, (3,)), (theta, ())], (3, 3),
+    return evaluate_on_unit_vectors(rodrigues_kernel, [(k, (3,)), (theta, ())], (3, 3),
                                     (degrees,), checks)
 
 
@@ -152,7 +156,7 @@ def matrix_to_axis_angle(R, degrees=False, atol=1e-9):
     --------
     >>> axis, angle = matrix_to_axis_angle(axis_angle_to_matrix([0, -1, 0], 30, degrees=True),
     ...                                    degrees=True)
-    >>> axis, round(angle, 12)
+    >>> axis, round(float(angle), 12)
     (array([ 0., -1.,  0.]), 30.0)
     """
     out = evaluate_on_rotations(axis_angle_kernel, R, atol, (4,))

@@ -8,10 +8,10 @@ skew-symmetric matrix: ``R = exp([ω̂]θ)``, where ``ω̂θ`` is a 3-vector (th
 (:mod:`rotlib.axis_angle`); the logarithm returns θ in [0, π].
 
 Near θ = 0 the axis ω̂ = ω / |ω| is ill-defined but the rotation vector is not:
-rotlib goes through the half-angle quaternion ``(cos(θ/2), sin(θ/2)/θ · ω)``,
-whose factor ``sin(θ/2)/θ`` has no cancellation for small θ, and back with
-``θ = 2 atan2(|v|, w)``, so both directions are accurate to rounding at θ = 0,
-near θ = π and everywhere between.  At θ = π, ``ω̂π`` and ``-ω̂π`` are the same
+the exponential divides ω by |ω| (exact to rounding for any |ω| > 0) before
+Rodrigues' formula, and the logarithm goes through the quaternion with
+``θ = 2 atan2(|v|, w)``, so both directions are accurate at θ = 0, near θ = π
+and everywhere between.  At θ = π, ``ω̂π`` and ``-ω̂π`` are the same
 rotation; rotlib returns the one whose largest-magnitude component is positive.
 """
 
@@ -19,9 +19,8 @@ import numpy as np
 
 from ._backend import evaluate
 from ._validate import any_true, as_float_array, at_first, check_tolerance, first_value
-from .axis_angle import axis_angle_kernel
+from .axis_angle import axis_angle_kernel, rodrigues_kernel
 from .matrix import evaluate_on_rotations
-from .quaternion import matrix_from_quat_kernel
 
 __all__ = ["skew", "unskew", "rotvec_to_matrix", "matrix_to_rotvec"]
 
@@ -99,11 +98,9 @@ def unskew(S, atol=1e-9):
 def _exp_kernel(backend, v, degrees):
     x, y, z = v
     theta = backend.sqrt(x * x + y * y + z * z)
-    half_sin, half_cos = backend.sincos(0.5 * theta, degrees)
-    nonzero = theta > 0.0
-    # sin(θ/2)/θ: the units of θ cancel against those of the vector.
-    f = backend.where(nonzero, half_sin / backend.where(nonzero, theta, 1.0), 0.0)
-    return matrix_from_quat_kernel(backend, [half_cos, f * x, f * y, f * z])
+    # θ = 0 is the identity whatever the axis; axis ẑ there avoids 0/0.
+    z = backend.where(theta > 0.0, z, 1.0)
+    return rodrigues_kernel(backend, [x, y, z, theta], degrees)
 
 
 def _log_kernel(backend, r):
@@ -121,8 +118,8 @@ def rotvec_to_matrix(rotvec, degrees=False):
         \exp([\hat\omega]\theta) = I + \sin\theta\,[\hat\omega] + (1 - \cos\theta)\,[\hat\omega]^2,
         \qquad \theta = \|\hat\omega\theta\|.
 
-    Evaluated through the quaternion :math:`(\cos\tfrac\theta2, \tfrac{\sin(\theta/2)}{\theta}\,\hat\omega\theta)`,
-    exact at θ = 0 and accurate for every θ (any length is accepted).
+    Any length is accepted (θ > π too); θ = 0 gives exactly the identity, and
+    with ``degrees=True`` multiples of 90° give exact zeros and ones.
 
     Parameters
     ----------

@@ -204,7 +204,11 @@ def quat_multiply(p, q, atol=1e-9):
     """
     a, b = _quaternions(p, "p", False, atol), _quaternions(q, "q", False, atol)
     if a.shape != b.shape:
-        a, b = np.broadcast_arrays(a, b)
+        try:
+            a, b = np.broadcast_arrays(a, b)
+        except ValueError:
+            raise ValueError(f"p (shape {a.shape}) and q (shape {b.shape}) do not broadcast "
+                             "together") from None
     return evaluate(_hamilton_kernel, [(a, (4,)), (b, (4,))], (4,))
 
 
