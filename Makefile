@@ -9,7 +9,7 @@ VENDOR := book/_vendor/.complete
 PORT   ?= 8000
 JOBS   ?= 2
 
-.PHONY: help venv vendor site serve test test-fast chromium bench lab release grade clean
+.PHONY: help venv vendor jb-version site serve test test-fast chromium bench lab clean
 
 help:
 	@echo "make site       build the course site into _build/html (warnings are errors)"
@@ -25,8 +25,6 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[book,grader,test]'
-	@$(BIN)/jupyter-book --version | grep -q 'Jupyter Book *: *1\.' || \
-	  { echo "error: jupyter-book 1.x is required (2.x cannot build offline)"; exit 1; }
 	touch $@
 
 venv: $(STAMP)
@@ -38,7 +36,12 @@ $(VENDOR): book/vendor.py | $(STAMP)
 
 vendor: $(VENDOR)
 
-site: $(STAMP) $(VENDOR)
+# Jupyter Book 2 cannot build offline and ignores _config.yml: insist on 1.x.
+jb-version: $(STAMP)
+	@$(BIN)/jupyter-book --version | grep -qE 'Jupyter Book\s*:\s*1\.' || \
+	  { echo "error: jupyter-book 1.x is required; got: $$($(BIN)/jupyter-book --version | head -1)"; exit 1; }
+
+site: jb-version $(VENDOR)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 serve: site
@@ -53,7 +56,7 @@ chromium:
 	    echo "error: the browser tests need Chromium: run 'sudo apt-get install -y chromium'"; exit 1; \
 	  fi; }
 
-test: $(STAMP) $(VENDOR) chromium
+test: jb-version $(VENDOR) chromium
 	$(BIN)/python -m pytest
 
 # Library tests only: seconds, for the edit-test loop.
