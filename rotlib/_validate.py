@@ -105,7 +105,7 @@ def first_value(values, mask):
 
 
 def _norm_kernel(backend, comps):
-    return [backend.sqrt(sum(c * c for c in comps))]
+    return [backend.norm(*comps)]
 
 
 def _raise_unless_unit(norm, name, what, zero_message, normalize, atol):
@@ -124,15 +124,16 @@ def check_norm(a, name, what, zero_message, normalize, atol):
     ``normalize``, of unit length within ``atol``.
 
     ``what`` completes "{name} must be ..." and ``zero_message`` completes
-    "{name} is zero: ..." in the error messages.
+    "{name} is zero: ..." in the error messages.  Returns the norms.
     """
     atol = check_tolerance(atol)
     norm = evaluate(_norm_kernel, [(a, a.shape[-1:])], ())
     _raise_unless_unit(norm, name, what, zero_message, normalize, atol)
+    return norm
 
 
 def _with_norm(backend, comps, kernel, n, args):
-    return kernel(backend, comps, *args) + _norm_kernel(backend, comps[:n])
+    return kernel(backend, comps, *args) + [backend.norm(*comps[:n])]
 
 
 def evaluate_on_unit_vectors(kernel, inputs, out_trailing, args, checks):

@@ -39,7 +39,7 @@ def rodrigues_kernel(backend, c, degrees):
     kx, ky, kz, theta = c
     # Within atol of unit length (or normalize=True): divide by the norm so the
     # result is orthogonal to rounding error, not to atol.
-    norm = backend.sqrt(kx * kx + ky * ky + kz * kz)
+    norm = backend.norm(kx, ky, kz)
     kx, ky, kz = kx / norm, ky / norm, kz / norm
     s, c = backend.sincos(theta, degrees)
     v = 1.0 - c
@@ -111,7 +111,7 @@ def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9)
 def axis_angle_kernel(backend, r):
     """(kx, ky, kz, θ) from row-major rotation entries; θ in [0, π], axis ẑ at θ = 0."""
     w, x, y, z = quat_from_matrix_kernel(backend, r)
-    n = backend.sqrt(x * x + y * y + z * z)
+    n = backend.norm(x, y, z)
     theta = 2.0 * backend.atan2(n, w)
     nonzero = n > 0.0
     safe = backend.where(nonzero, n, 1.0)

@@ -97,7 +97,7 @@ def unskew(S, atol=1e-9):
 
 def _exp_kernel(backend, v, degrees):
     x, y, z = v
-    theta = backend.sqrt(x * x + y * y + z * z)
+    theta = backend.norm(x, y, z)
     # θ = 0 is the identity whatever the axis; axis ẑ there avoids 0/0.
     z = backend.where(theta > 0.0, z, 1.0)
     return rodrigues_kernel(backend, [x, y, z, theta], degrees)

@@ -130,6 +130,8 @@ def quat_to_matrix(q, normalize=False, atol=1e-9):
            [ 0.,  0.,  1.]])
     """
     a = as_float_array(q, "q", (4,))
+    if normalize:  # scale first: |q|^2 in the kernel would underflow for tiny q
+        a = a / check_norm(a, "q", *_QUATERNION_CHECKS, True, atol)[..., None]
     return evaluate_on_unit_vectors(matrix_from_quat_kernel, [(a, (4,))], (3, 3), (),
                                     ("q", *_QUATERNION_CHECKS, normalize, atol))
 

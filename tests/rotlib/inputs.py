@@ -56,3 +56,13 @@ def rotations(draw):
 
 
 angles_rad = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
+
+
+def near_zero_or_pi(rng, target, noise, n=50):
+    """Batches of rotations at angle d or π − d (``target`` "zero" or "pi") for every d
+    in :data:`DISTANCES`, about random axes, optionally with projected noise."""
+    for d in DISTANCES:
+        k = rng.standard_normal((n, 3))
+        k /= np.linalg.norm(k, axis=1, keepdims=True)
+        R = rl.axis_angle_to_matrix(k, d if target == "zero" else np.pi - d)
+        yield with_noise(R, rng) if noise else R

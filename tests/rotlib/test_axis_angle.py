@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 
 import rotlib as rl
 
-from .inputs import BACKWARD_TOL, DISTANCES, frobenius, random_rotations, rotations, with_noise
+from .inputs import BACKWARD_TOL, frobenius, near_zero_or_pi, random_rotations, rotations
 
 
 def unit_vectors(rng, n):
@@ -74,12 +74,7 @@ def test_inverse_random(rng):
 @pytest.mark.parametrize("noise", [False, True])
 def test_backward_error_near_zero_and_pi(target, noise, rng):
     worst = 0.0
-    for d in DISTANCES:
-        k = unit_vectors(rng, 50)
-        theta = np.full(50, d if target == "zero" else np.pi - d)
-        R = rl.axis_angle_to_matrix(k, theta)
-        if noise:
-            R = with_noise(R, rng)
+    for R in near_zero_or_pi(rng, target, noise):
         axis, angle = rl.matrix_to_axis_angle(R)
         worst = max(worst, frobenius(rl.axis_angle_to_matrix(axis, angle), R).max())
     assert worst <= BACKWARD_TOL

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 
 import rotlib as rl
 
-from .inputs import BACKWARD_TOL, DISTANCES, frobenius, random_rotations, rotations, with_noise
+from .inputs import BACKWARD_TOL, frobenius, near_zero_or_pi, random_rotations, rotations
 
 vectors = st.lists(st.floats(-10, 10, allow_nan=False), min_size=3, max_size=3)
 
@@ -60,14 +60,8 @@ def test_zero_and_tiny_vectors():
 @pytest.mark.parametrize("target", ["zero", "pi"])
 @pytest.mark.parametrize("noise", [False, True])
 def test_backward_error_near_zero_and_pi(target, noise, rng):
-    worst = 0.0
-    for d in DISTANCES:
-        k = rng.standard_normal((50, 3))
-        k /= np.linalg.norm(k, axis=1, keepdims=True)
-        R = rl.rotvec_to_matrix(k * (d if target == "zero" else np.pi - d))
-        if noise:
-            R = with_noise(R, rng)
-        worst = max(worst, frobenius(rl.rotvec_to_matrix(rl.matrix_to_rotvec(R)), R).max())
+    worst = max(frobenius(rl.rotvec_to_matrix(rl.matrix_to_rotvec(R)), R).max()
+                for R in near_zero_or_pi(rng, target, noise))
     assert worst <= BACKWARD_TOL
 
 

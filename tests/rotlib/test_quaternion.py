@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 
 import rotlib as rl
 
-from .inputs import BACKWARD_TOL, DISTANCES, frobenius, random_rotations, rotations, with_noise
+from .inputs import BACKWARD_TOL, frobenius, near_zero_or_pi, random_rotations, rotations
 
 
 def test_matches_scipy_scalar_first(rng):
@@ -37,14 +37,8 @@ def test_half_turn_sign_rule():
 @pytest.mark.parametrize("target", ["zero", "pi"])
 @pytest.mark.parametrize("noise", [False, True])
 def test_backward_error_near_zero_and_pi(target, noise, rng):
-    worst = 0.0
-    for d in DISTANCES:
-        k = rng.standard_normal((50, 3))
-        k /= np.linalg.norm(k, axis=1, keepdims=True)
-        R = rl.axis_angle_to_matrix(k, d if target == "zero" else np.pi - d)
-        if noise:
-            R = with_noise(R, rng)
-        worst = max(worst, frobenius(rl.quat_to_matrix(rl.matrix_to_quat(R)), R).max())
+    worst = max(frobenius(rl.quat_to_matrix(rl.matrix_to_quat(R)), R).max()
+                for R in near_zero_or_pi(rng, target, noise))
     assert worst <= BACKWARD_TOL
 
 

@@ -75,3 +75,22 @@ def test_empty_batches(rng):
     assert rl.euler_to_matrix(np.zeros((0, 3)), "ZYX").shape == (0, 3, 3)
     assert rl.matrix_to_quat(np.zeros((0, 3, 3))).shape == (0, 4)
     assert rl.is_rotation_matrix(np.zeros((0, 3, 3))).shape == (0,)
+
+
+def test_tiny_and_huge_vectors_keep_their_direction():
+    # Regression: sums of squares underflowed for an off-diagonal of 5e-161.
+    R = np.eye(3)
+    R[1, 2], R[2, 1] = -5.36116507e-161, 5.36116507e-161
+    axis, angle = rl.matrix_to_axis_angle(R)
+    np.testing.assert_allclose(axis, [1, 0, 0])
+    assert angle == pytest.approx(1.072233014e-160, rel=1e-9)
+    for scale in (1e-170, 1e170):
+        np.testing.assert_allclose(rl.axis_angle_to_matrix([scale, 0, 0], 0.5, normalize=True),
+                                   rl.rot_x(0.5), atol=1e-15)
+        np.testing.assert_allclose(rl.quat_to_matrix([scale, 0, 0, scale], normalize=True),
+                                   rl.rot_z(90, degrees=True), atol=1e-15)
+        batch = np.array([[scale, 0, 0], [0, scale, 0]])
+        np.testing.assert_allclose(rl.axis_angle_to_matrix(batch, 0.5, normalize=True),
+                                   [rl.rot_x(0.5), rl.rot_y(0.5)], atol=1e-15)
+    np.testing.assert_allclose(rl.rotvec_to_matrix([1e-170, 0, 0]), np.eye(3) + rl.skew([1e-170, 0, 0]),
+                               rtol=1e-12, atol=0)
