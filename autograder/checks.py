@@ -32,6 +32,11 @@ Two ways of running a check:
   student's code cannot reach: monkeypatching numpy, rotlib, this module or
   ``builtins`` in the notebook can change the answers it sends, never how
   they are judged.
+
+A test cell may call ``check`` more than once (a hidden test cell opens with
+the visible check, so that the student's copy of it fails until the task is
+done): the cell earns its points times the smallest of its checks'
+fractions, as in a notebook, where the first check that fails raises.
 """
 
 import hashlib
@@ -126,11 +131,13 @@ def to_data(value):
     """Turn a student's return value into JSON data: nested lists of floats.
 
     Tuples and lists are kept as lists, numbers and arrays become floats, bools
-    stay bools.  Anything else is reported by type, so the judge can say "your
-    function returned a str".
+    stay bools, strings of up to 200 characters stay strings.  Anything else is
+    reported by type, so the judge can say "your function returned a dict".
     """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
+    if isinstance(value, str):
+        return value if len(value) <= 200 else {"type": "str", "length": len(value)}
     if isinstance(value, (list, tuple)):
         return [to_data(v) for v in value]
     try:

@@ -1,0 +1,139 @@
+"""Build and register the checks of one exercise: a visible and a hidden variant.
+
+Each exercise of an assignment registers, through :func:`define`, one
+:class:`~autograder.checks.Task` per *variant*:
+
+``<assignment>.<exercise>.examples``
+    The visible test: the worked examples of the notes and the edge cases the
+    exercise names.  Its feedback shows the first wrong case's inputs.
+``<assignment>.<exercise>.hidden``
+    The hidden test: fresh random inputs (salted by the student id when
+    graded) and every edge case.  Its feedback names the kinds of cases and
+    the mistake, never the inputs.
+
+A variant is its case generator; the probe and the judge are shared.  The
+judge scores each case with the exercise's ``judge_case(case, answer, show)``
+(an :class:`~autograder.diagnose.Outcome`) and summarises them with
+:func:`autograder.diagnose.summarise`.
+"""
+
+import numpy as np
+
+import rotlib
+
+from ..checks import Task, Verdict, register, to_data
+from ..diagnose import judge_array, judge_value, summarise
+from ._probe import call_each
+
+__all__ = ["define", "case", "shown", "judge_plain", "judge_matrix", "angle_slips", "probe_value",
+           "random_rotation", "random_unit", "as_data"]
+
+
+def as_data(array):
+    """An array as JSON data (nested lists of floats)."""
+    return np.asarray(array, dtype=np.float64).tolist()
+
+
+def case(label, *args, show=""):
+    """A case: its kind, its arguments as JSON data, and how to show them to the student."""
+    return {"label": label, "args": [as_data(a) if isinstance(a, np.ndarray) else a for a in args],
+            "show": show}
+
+
+def shown(case_, show):
+    """The case's inputs for a visible test, nothing for a hidden one."""
+    return str(case_.get("show", "")) if show else ""
+
+
+def random_rotation(rng):
+    """A rotation matrix drawn uniformly from SO(3) (a normalised Gaussian quaternion)."""
+    q = rng.normal(size=4)
+    return rotlib.quat_to_matrix(q / np.linalg.norm(q))
+
+
+def random_unit(rng):
+    """A unit vector drawn uniformly from the sphere."""
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def _judge(title, judge_case, show):
+    def judge(cases, answers):
+        try:
+            if not isinstance(answers, list) or len(answers) != len(cases):
+                count = len(answers) if isinstance(answers, list) else "no list of"
+                return Verdict(0.0, f"{title}: the check received {count} answers for "
+                                    f"{len(cases)} cases, so nothing could be judged.")
+            for answer in answers:
+                if isinstance(answer, dict) and "forbidden" in answer:
+                    name = str(answer["forbidden"])[:60]
+                    return Verdict(0.0, f"{title}: your code calls rotlib.{name}, which does "
+                                        "what this exercise asks you to write. Write it "
+                                        f"yourself: while it calls rotlib.{name} it scores 0.")
+            outcomes = [judge_case(c, a, show) for c, a in zip(cases, answers)]
+            return summarise(title, outcomes, show)
+        except Exception as exc:  # the contract: a judge never raises, whatever the data
+            return Verdict(0.0, f"{title}: the check could not judge these answers "
+                                f"({type(exc).__name__}); please tell the course staff.")
+    return judge
+
+
+def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), probe=None):
+    """Register the variants of one exercise.
+
+    Parameters
+    ----------
+    assignment, exercise : str
+        The check ids are ``f"{assignment}.{exercise}.{variant}"``.
+    title : str
+        How the feedback names what was checked, e.g. ``"zyx_inverse(R)"``.
+    judge_case : callable
+        ``judge_case(case, answer, show) -> Outcome``.
+    variants : dict
+        ``{variant: cases(rng)}``; the variant ``"hidden"`` hides the inputs.
+    forbidden : tuple of str
+        rotlib functions that do what the student is asked to write.
+    probe : callable, optional
+        ``probe(objects, cases, forbidden)``; default: call ``objects[0]``
+        on each case's arguments.
+    """
+    def default_probe(objects, cases, forbidden):
+        return call_each(objects[0] if objects else None, cases, forbidden)
+
+    run = probe or default_probe
+
+    def probe_(objects, cases):
+        return run(objects, cases, forbidden)
+
+    for variant, cases in variants.items():
+        register(Task(id=f"{assignment}.{exercise}.{variant}", cases=cases, probe=probe_,
+                      judge=_judge(title, judge_case, variant != "hidden"), forbidden=forbidden))
+
+
+def judge_plain(case_, answer, expected, show, mistake="wrong"):
+    """:func:`autograder.diagnose.judge_value` for a case: a bool, str or int answer."""
+    return judge_value(answer, expected, label=case_["label"], mistake=mistake,
+                       shown=shown(case_, show), show=show)
+
+
+def judge_matrix(case_, answer, show, expected, alternatives=(), rotation=True):
+    """:func:`autograder.diagnose.judge_array` for a case."""
+    return judge_array(answer, expected, alternatives, label=case_["label"],
+                       shown=shown(case_, show), rotation=rotation, show=show)
+
+
+def angle_slips(build, angles):
+    """The answers the angle slips give: ``build(angles)`` with the angles read in the
+    wrong unit, and with the sign of one angle (or of all) flipped."""
+    angles = np.asarray(angles, dtype=np.float64)
+    flips = [np.where(np.arange(angles.size) == i, -1.0, 1.0) for i in range(angles.size)]
+    if angles.size > 1:
+        flips.append(-np.ones(angles.size))
+    return {"radians_as_degrees": build(np.radians(angles)),
+            "degrees_as_radians": build(np.degrees(angles)),
+            "sign_flipped": [build(angles * flip) for flip in flips]}
+
+
+def probe_value(objects, cases, forbidden):
+    """The probe of an exercise whose answer is a value, not a function: the same answer per case."""
+    return [to_data(objects[0] if len(objects) == 1 else list(objects)) for _ in cases]

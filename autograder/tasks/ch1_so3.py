@@ -1,0 +1,134 @@
+"""Checks of assignment 1: SO(3) — what makes a matrix a rotation.
+
+Lynch & Park §3.2 (E16), Craig §2.8 (E8): ``R^T R = I`` and ``det R = +1``;
+nine entries, six constraints, three degrees of freedom.
+"""
+
+from dataclasses import replace
+
+import numpy as np
+
+import rotlib
+
+from ..diagnose import judge_array
+from ._task import (angle_slips, case, define, judge_matrix, judge_plain, probe_value,
+                    random_rotation, shown)
+
+ASSIGNMENT = "ch1_so3"
+_MIRROR = np.diag([1.0, 1.0, -1.0])
+_SHEAR = np.array([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])   # det = +1, not orthogonal
+_R_B = rotlib.rot_z(90, degrees=True)                                      # Figure 3.7
+_R_C = rotlib.compose_body(_R_B, rotlib.rot_y(-90, degrees=True))
+
+_SOLVED = ("is_rotation_matrix", "check_rotation_matrix", "nearest_rotation")
+
+
+def _noisy(R, size, rng):
+    return R + size * rng.uniform(-1, 1, size=(3, 3))
+
+
+def _membership_cases(rng, random_count):
+    """(label, M, atol) triples: rotations, reflections, non-orthogonal, noisy matrices."""
+    rotations = [("Figure 3.7's R_b", _R_B), ("Figure 3.7's R_c", _R_C), ("identity", np.eye(3)),
+                 ("half turn", rotlib.rot_x(180, degrees=True))]
+    rotations += [("random rotation", random_rotation(rng)) for _ in range(random_count)]
+    cases = []
+    for label, R in rotations:
+        cases.append(case(label, R, 1e-9, show=f"{label}, atol = 1e-9"))
+    R = random_rotation(rng)
+    extra = [("reflection", R @ _MIRROR, 1e-9), ("reflection", -R, 1e-9),
+             ("not orthogonal", R @ _SHEAR, 1e-9), ("not orthogonal", 2 * R, 1e-9),
+             ("rotation plus rounding noise", _noisy(R, 1e-13, rng), 1e-9),
+             ("off by 1e-4, atol = 1e-9", _noisy(R, 1e-4, rng), 1e-9),
+             ("off by 1e-4, atol = 1e-2", _noisy(R, 1e-4, rng), 1e-2)]
+    cases += [case(label, M, atol, show=f"{label}: M = {np.round(M, 4).tolist()}, atol = {atol:g}")
+              for label, M, atol in extra]
+    return cases
+
+
+def _judge_membership(case_, answer, show):
+    M, atol = case_["args"]
+    expected = bool(rotlib.is_rotation_matrix(M, atol=atol))
+    label = case_["label"]
+    mistake = ("accepts_reflection" if label == "reflection" else
+               "no_tolerance" if label == "rotation plus rounding noise" else "wrong")
+    return judge_plain(case_, answer, expected, show, mistake)
+
+
+define(ASSIGNMENT, "is_rotation", title="is_rotation(M, atol)", judge_case=_judge_membership,
+       forbidden=_SOLVED,
+       variants={"examples": lambda rng: _membership_cases(rng, 0),
+                 "hidden": lambda rng: _membership_cases(rng, 4)})
+
+
+def _kind(M):
+    if rotlib.is_rotation_matrix(M):
+        return "rotation"
+    if rotlib.is_rotation_matrix(M @ _MIRROR):
+        return "reflection"
+    return "neither"
+
+
+def _classify_cases(rng, repeat):
+    cases = [case("rotation", _R_C, show="Figure 3.7's R_c"),
+             case("reflection", _MIRROR, show="diag(1, 1, -1)"),
+             case("not orthogonal, det = +1", _SHEAR, show=f"M = {_SHEAR.tolist()}"),
+             case("not orthogonal, det = -1", _SHEAR @ _MIRROR,
+                  show=f"M = {(_SHEAR @ _MIRROR).tolist()}")]
+    for _ in range(repeat):
+        R = random_rotation(rng)
+        cases += [case("rotation", R), case("reflection", -R),
+                  case("not orthogonal, det = +1", R @ _SHEAR),
+                  case("not orthogonal, det = -1", R @ _SHEAR @ _MIRROR),
+                  case("not orthogonal", 3 * R)]
+    return cases
+
+
+def _judge_classify(case_, answer, show):
+    M = np.asarray(case_["args"][0])
+    expected = _kind(M)
+    # Calling a det = ±1 matrix a rotation or reflection without testing R^T R = I.
+    by_det = "rotation" if np.linalg.det(M) > 0 else "reflection"
+    mistake = "det_only" if expected == "neither" and answer == by_det else "wrong"
+    return judge_plain(case_, answer, expected, show, mistake)
+
+
+define(ASSIGNMENT, "classify", title="classify(M)", judge_case=_judge_classify, forbidden=_SOLVED,
+       variants={"examples": lambda rng: _classify_cases(rng, 0),
+                 "hidden": lambda rng: _classify_cases(rng, 3)})
+
+
+def _so2_cases(rng, random_count):
+    angles = [np.pi / 6, 0.0, np.pi / 2, np.pi, -2 * np.pi / 3]
+    angles += list(rng.uniform(-2 * np.pi, 2 * np.pi, size=random_count))
+    return [case("θ = 0" if a == 0 else "half turn" if a == np.pi else "other angle", float(a),
+                 show=f"θ = {a:.6g} rad") for a in angles]
+
+
+def _judge_so2(case_, answer, show):
+    theta = case_["args"][0]
+    build = lambda a: rotlib.rot_2d(a[0])  # noqa: E731
+    return judge_matrix(case_, answer, show, build([theta]),
+                        {"transposed": build([theta]).T, **angle_slips(build, [theta])},
+                        rotation=False)
+
+
+define(ASSIGNMENT, "so2", title="so2(theta)", judge_case=_judge_so2,
+       forbidden=("rot_2d", "rot_z", "axis_angle_to_matrix"),
+       variants={"examples": lambda rng: _so2_cases(rng, 0),
+                 "hidden": lambda rng: _so2_cases(rng, 6)})
+
+
+_COUNTS_HINT = ("a 3x3 matrix has 9 entries; R^T R = I is symmetric, so it is 6 equations "
+                "(3 unit lengths, 3 right angles), which leaves 9 - 6 free parameters")
+
+
+def _judge_counts(case_, answer, show):
+    outcome = judge_array(answer, [9.0, 6.0, 3.0], label=case_["label"],
+                          shown=shown(case_, show), show=show, atol=0.0)
+    return outcome if outcome.correct else replace(outcome, detail=outcome.detail or _COUNTS_HINT)
+
+
+define(ASSIGNMENT, "counts", title="counts = (entries, constraints, degrees of freedom)",
+       judge_case=_judge_counts, probe=probe_value,
+       variants={"examples": lambda rng: [case("the counts", show="counts")]})
