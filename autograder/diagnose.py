@@ -19,15 +19,17 @@ a :class:`~autograder.checks.Verdict` by :func:`summarise`:
 * anything else (e.g. right except at the edge cases, or several slips):
   each case earns 1 when right, the score of the mistake it shows when one is
   recognised, 0 otherwise, and the verdict is the mean — so a function right
-  except at the edge cases earns the share of cases it got right.
+  except at the edge cases earns the share of cases it got right.  Answers
+  with a handful of possible values (True/False, a kind's name) earn no such
+  share (``share=False``), since a constant guess would earn it.
 
 ======================  =====  ==============================================
 key                     score  the mistake
 ======================  =====  ==============================================
 ``transposed``          0.5    active and passive mixed up (or the inverse)
 ``reversed_order``      0.5    fixed- and body-axis products swapped
-``radians_as_degrees``  0.5    radians input treated as degrees
-``degrees_as_radians``  0.5    degrees input treated as radians
+``radians_as_degrees``  0.5    radians treated as degrees
+``degrees_as_radians``  0.5    degrees given to something taking radians
 ``answer_in_degrees``   0.5    angles returned in degrees, radians expected
 ``sign_flipped``        0.5    a sign flipped on an angle
 ``angle_order``         0.5    right angles, wrong order or roles
@@ -94,8 +96,9 @@ _CATALOGUE = (
             "your result is what these angles give when read as degrees, but they are radians: "
             "do not convert them (no np.radians, np.deg2rad or degrees=True)."),
     Mistake("degrees_as_radians", 0.5,
-            "your result is what these angles give when read as radians, but they are degrees: "
-            "convert them first (np.radians, or degrees=True)."),
+            "degrees went into something that takes radians (np.cos(90), rl.rot_z(90) without "
+            "degrees=True, or np.degrees before np.cos): np.cos, np.sin and rotlib take radians "
+            "unless you convert with np.radians or pass degrees=True."),
     Mistake("answer_in_degrees", 0.5,
             "your angles are right but in degrees: return radians."),
     Mistake("sign_flipped", 0.5,
@@ -166,19 +169,19 @@ class Outcome:
     shown: str = ""
 
 
-def _shape(data, limit=10_000):
-    """The shape of nested lists of numbers, or None if ragged, not numeric or too large."""
-    if isinstance(data, bool):
+def _shape(data, limit=10_000, depth=0):
+    """The shape of nested lists of numbers, or None if ragged, not numeric, too large or too deep."""
+    if isinstance(data, bool) or depth > 8:
         return None
     if isinstance(data, (int, float)) or (isinstance(data, dict) and "nonfinite" in data):
         return ()
     if not isinstance(data, list) or not data or len(data) > limit:
         return None
-    first = _shape(data[0], limit // len(data))
+    first = _shape(data[0], limit // len(data), depth + 1)
     if first is None:
         return None
     for item in data[1:]:
-        if _shape(item, limit // len(data)) != first:
+        if _shape(item, limit // len(data), depth + 1) != first:
             return None
     return (len(data),) + first
 
@@ -416,7 +419,7 @@ def _cases_of(counter, totals):
     return ", ".join(f"{label} ({n} of {totals[label]})" for label, n in counter.items())
 
 
-def summarise(what, outcomes, show=True):
+def summarise(what, outcomes, show=True, share=True):
     """The :class:`~autograder.checks.Verdict` for a task's outcomes (rules: module notes).
 
     Parameters
@@ -426,6 +429,9 @@ def summarise(what, outcomes, show=True):
     outcomes : list of Outcome
     show : bool, optional
         Visible test: the message shows the first wrong case's inputs.
+    share : bool, optional
+        Give the mean of the case scores when no single mistake explains the
+        wrong cases; with ``False``, 0 (for answers a guess can get right).
     """
     n = len(outcomes)
     if n == 0:
@@ -441,7 +447,7 @@ def summarise(what, outcomes, show=True):
         if mistake.score > 0 and all(mistake.key in o.mistakes for o in wrong):
             return Verdict(mistake.score, f"{what}: {mistake.message}\n  Wrong in: {where}. "
                            f"This slip earns {mistake.score:.0%} of the points.{example}")
-    fraction = sum(_score(o) for o in outcomes) / n
+    fraction = sum(_score(o) for o in outcomes) / n if share else 0.0
     seen = []
     for o in wrong:
         key = next((k for k in MISTAKES if k in o.mistakes), "wrong")
@@ -452,5 +458,6 @@ def summarise(what, outcomes, show=True):
             seen.append(text)
     found = "\n".join(f"  - {text}" for text in seen[:3])
     right = n - len(wrong)
+    rule = "" if share else " (an answer a guess could give earns points only when every case is right)"
     return Verdict(round(fraction, 6), f"{what}: right in {right} of {n} cases; wrong in: {where}."
-                   f"\n{found}{example}\n  Score: {fraction:.0%} of the points.")
+                   f"\n{found}{example}\n  Score: {fraction:.0%} of the points{rule}.")

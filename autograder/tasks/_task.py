@@ -34,10 +34,20 @@ def as_data(array):
     return np.asarray(array, dtype=np.float64).tolist()
 
 
+def _json(value):
+    """Case arguments as JSON data: arrays, numpy scalars and tuples become lists and floats."""
+    if isinstance(value, (list, tuple)):
+        return [_json(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return as_data(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def case(label, *args, show=""):
     """A case: its kind, its arguments as JSON data, and how to show them to the student."""
-    return {"label": label, "args": [as_data(a) if isinstance(a, np.ndarray) else a for a in args],
-            "show": show}
+    return {"label": label, "args": _json(list(args)), "show": show}
 
 
 def shown(case_, show):
@@ -57,7 +67,7 @@ def random_unit(rng):
     return v / np.linalg.norm(v)
 
 
-def _judge(title, judge_case, show):
+def _judge(title, judge_case, show, share):
     def judge(cases, answers):
         try:
             if not isinstance(answers, list) or len(answers) != len(cases):
@@ -71,14 +81,15 @@ def _judge(title, judge_case, show):
                                         "what this exercise asks you to write. Write it "
                                         f"yourself: while it calls rotlib.{name} it scores 0.")
             outcomes = [judge_case(c, a, show) for c, a in zip(cases, answers)]
-            return summarise(title, outcomes, show)
+            return summarise(title, outcomes, show, share)
         except Exception as exc:  # the contract: a judge never raises, whatever the data
             return Verdict(0.0, f"{title}: the check could not judge these answers "
                                 f"({type(exc).__name__}); please tell the course staff.")
     return judge
 
 
-def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), probe=None):
+def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), probe=None,
+           share=True):
     """Register the variants of one exercise.
 
     Parameters
@@ -96,6 +107,9 @@ def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), p
     probe : callable, optional
         ``probe(objects, cases, forbidden)``; default: call ``objects[0]``
         on each case's arguments.
+    share : bool, optional
+        Partial credit by the share of cases right; ``False`` for answers a
+        guess can get right (see :func:`autograder.diagnose.summarise`).
     """
     def default_probe(objects, cases, forbidden):
         return call_each(objects[0] if objects else None, cases, forbidden)
@@ -107,7 +121,8 @@ def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), p
 
     for variant, cases in variants.items():
         register(Task(id=f"{assignment}.{exercise}.{variant}", cases=cases, probe=probe_,
-                      judge=_judge(title, judge_case, variant != "hidden"), forbidden=forbidden))
+                      judge=_judge(title, judge_case, variant != "hidden", share),
+                      forbidden=forbidden))
 
 
 def judge_plain(case_, answer, expected, show, mistake="wrong"):

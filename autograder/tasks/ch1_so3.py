@@ -46,17 +46,22 @@ def _membership_cases(rng, random_count):
     return cases
 
 
+# Rotations whose entries are exact: even an == test accepts them.
+_EXACT = {"Figure 3.7's R_b", "Figure 3.7's R_c", "identity", "half turn"}
+
+
 def _judge_membership(case_, answer, show):
     M, atol = case_["args"]
     expected = bool(rotlib.is_rotation_matrix(M, atol=atol))
     label = case_["label"]
+    # Rejecting a rotation that only rounding separates from SO(3) is testing with ==.
     mistake = ("accepts_reflection" if label == "reflection" else
-               "no_tolerance" if label == "rotation plus rounding noise" else "wrong")
+               "no_tolerance" if expected and label not in _EXACT else "wrong")
     return judge_plain(case_, answer, expected, show, mistake)
 
 
 define(ASSIGNMENT, "is_rotation", title="is_rotation(M, atol)", judge_case=_judge_membership,
-       forbidden=_SOLVED,
+       forbidden=_SOLVED, share=False,
        variants={"examples": lambda rng: _membership_cases(rng, 0),
                  "hidden": lambda rng: _membership_cases(rng, 4)})
 
@@ -94,6 +99,7 @@ def _judge_classify(case_, answer, show):
 
 
 define(ASSIGNMENT, "classify", title="classify(M)", judge_case=_judge_classify, forbidden=_SOLVED,
+       share=False,
        variants={"examples": lambda rng: _classify_cases(rng, 0),
                  "hidden": lambda rng: _classify_cases(rng, 3)})
 

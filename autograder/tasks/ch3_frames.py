@@ -87,7 +87,8 @@ def _judge_r_c(case_, answer, show):
     turn = rotlib.rot_y(-90, degrees=True)
     return judge_matrix(case_, answer, show, _R_C,
                         {"reversed_order": turn @ _R_B, "transposed": _R_C.T,
-                         "sign_flipped": _R_B @ turn.T})
+                         "sign_flipped": _R_B @ turn.T,
+                         "degrees_as_radians": rotlib.rot_z(90.0) @ rotlib.rot_y(-90.0)})
 
 
 define(ASSIGNMENT, "R_c", title="R_c, frame {c} of Figure 3.7", judge_case=_judge_r_c,

@@ -78,7 +78,8 @@ def _probe_choice(objects, cases, forbidden):
     """Answers ``[sequence, matrix]``: the student's named sequence and their function's matrix."""
     sequence = to_data(objects[0]) if objects else None
     function = objects[1] if len(objects) > 1 else None
-    return [[sequence, answer] for answer in call_each(function, cases, forbidden)]
+    return [answer if isinstance(answer, dict) and "forbidden" in answer else [sequence, answer]
+            for answer in call_each(function, cases, forbidden)]
 
 
 def _judge_choice(case_, answer, show):

@@ -96,8 +96,8 @@ def _locked_case(label, beta_degrees, tol, rng):
 def _judge_locked(case_, answer, show):
     R, tol = case_["args"]
     expected = bool(rotlib.is_gimbal_locked(R, "ZYX", tol=tol))
-    # Saying "not locked" for a lock that is off only by rounding is comparing with ==.
-    mistake = "no_tolerance" if expected and case_["label"] == "within rounding of the lock" else "wrong"
+    # Missing a lock that rounding or the tolerance allows is comparing with ==.
+    mistake = "no_tolerance" if expected and case_["label"] != "at the lock" else "wrong"
     return judge_plain(case_, answer, expected, show, mistake)
 
 
@@ -115,6 +115,6 @@ def _locked_cases(rng, repeat):
 
 
 define(ASSIGNMENT, "is_locked", title="is_locked(R, tol)", judge_case=_judge_locked,
-       forbidden=("is_gimbal_locked", "matrix_to_euler"),
+       forbidden=("is_gimbal_locked", "matrix_to_euler"), share=False,
        variants={"examples": lambda rng: _locked_cases(rng, 1),
                  "hidden": lambda rng: _locked_cases(rng, 3)})

@@ -83,8 +83,9 @@ def _inverse_cases(rng, random_count):
 _EDGE_HINT = {
     "θ = 0": "at θ = 0 every unit axis is right, but dividing by sin θ gives 0/0: "
              "return any unit axis there",
-    "θ near 0": "near θ = 0, (r32 - r23) / (2 sin θ) still gives the axis; do not treat "
-                "it as exactly 0 unless sin θ is",
+    "θ near 0": "near θ = 0, arccos((tr R - 1) / 2) rounds to 0 and the axis to 0/0; "
+                "θ = atan2(|v| / 2, (tr R - 1) / 2) with v = (r32 - r23, r13 - r31, r21 - r12) "
+                "keeps both",
     "θ = π": "at θ = π sin θ = 0 and the skew part of R vanishes: take the axis from the "
              "diagonal, k_i² = (r_ii + 1) / 2, and the signs from the off-diagonal entries",
 }

@@ -1,0 +1,310 @@
+"""The checks behind the exercises: right answers earn full marks, every diagnosed mistake its
+message and score, calls to rotlib's own version nothing, and no answer crashes a judge."""
+
+import math
+
+import numpy as np
+import pytest
+
+import rotlib
+from autograder.checks import CheckFailed, check, get_task, make_cases, run_probe, seed_for
+from autograder.diagnose import MISTAKES
+
+from .notebooks import ASSIGNMENTS, check_calls, objects, solutions
+
+SOLUTIONS = {a: solutions(a) for a in ASSIGNMENTS}
+CALLS = [(a, cell, task, args) for a in ASSIGNMENTS for cell, task, args in check_calls(a)]
+TASK_IDS = sorted({task for _, _, task, _ in CALLS})
+ARGS = {task: (a, args) for a, _, task, args in CALLS}
+
+
+def verdict(task_id, *objs, seed=None):
+    task = get_task(task_id)
+    cases = make_cases(task, seed_for(task_id) if seed is None else seed)
+    return task.judge(cases, run_probe(task, objs, cases))
+
+
+def reference(task_id):
+    assignment, args = ARGS[task_id]
+    return objects(SOLUTIONS[assignment], args)
+
+
+def test_seven_assignments_each_with_three_to_five_exercises():
+    assert ASSIGNMENTS == ["ch1_so3", "ch2_axes_points", "ch3_frames", "ch4_fixed_body",
+                           "ch5_euler", "ch6_inverse", "ch7_rodrigues"]
+    for assignment in ASSIGNMENTS:
+        exercises = {task.split(".")[1] for a, _, task, _ in CALLS if a == assignment}
+        assert 3 <= len(exercises) <= 5, assignment
+
+
+@pytest.mark.parametrize("task_id", TASK_IDS)
+def test_the_instructors_solution_earns_full_marks(task_id):
+    for salt in ("", "student-17", "student-42"):
+        result = verdict(task_id, *reference(task_id), seed=seed_for(task_id, salt))
+        assert result.fraction == 1.0, result.message
+
+
+@pytest.mark.parametrize("task_id", TASK_IDS)
+def test_check_in_a_notebook_prints_and_passes(task_id, capsys):
+    check(task_id, *reference(task_id))
+    assert "right in all" in capsys.readouterr().out
+
+
+def raise_not_implemented(*args):
+    raise NotImplementedError()
+
+
+FUNCTION_TASKS = [t for t in TASK_IDS if callable(reference(t)[-1]) and not isinstance(reference(t)[-1], type)]
+
+
+@pytest.mark.parametrize("task_id", FUNCTION_TASKS)
+def test_the_unanswered_stub_earns_nothing_and_says_why(task_id, capsys):
+    objs = reference(task_id)[:-1] + (raise_not_implemented,)
+    result = verdict(task_id, *objs)
+    assert result.fraction == 0.0
+    assert "raised NotImplementedError" in result.message
+    with pytest.raises(CheckFailed, match="0% of the points"):
+        check(task_id, *objs)
+    assert "raised NotImplementedError" in capsys.readouterr().out
+
+
+def sol(assignment, name):
+    return SOLUTIONS[assignment][name]
+
+
+def active_z(psi):
+    c, s = np.cos(psi), np.sin(psi)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def atan_inverse(R):
+    beta = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
+    return math.atan(R[1, 0] / R[0, 0]), beta, math.atan(R[2, 1] / R[2, 2])
+
+
+def rodrigues_unnormalised(axis, theta):
+    k = np.asarray(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.cos(theta) * np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * np.outer(k, k)
+
+
+def five_as_printed(axis, theta):
+    kx, ky, kz = axis
+    alpha, beta = np.arctan2(ky, kz), np.arctan2(kx, np.hypot(ky, kz))
+    return (rotlib.rot_y(alpha) @ rotlib.rot_y(beta) @ rotlib.rot_z(theta)
+            @ rotlib.rot_y(-beta) @ rotlib.rot_x(alpha))
+
+
+def orthonormal_only(M, atol=1e-9):
+    return bool(np.max(np.abs(M.T @ M - np.eye(3))) <= atol)
+
+
+def exact_is_rotation(M, atol=1e-9):
+    return bool(np.array_equal(M.T @ M, np.eye(3)) and np.linalg.det(M) > 0)
+
+
+# (exercise, the student's objects built from the instructor's namespaces, the mistake)
+MISTAKEN = [
+    ("ch2_axes_points.T_z", lambda: (active_z,), "transposed"),
+    ("ch2_axes_points.in_rotated_axes", lambda: (lambda p, psi: active_z(psi) @ p,), "transposed"),
+    ("ch2_axes_points.rotate_point", lambda: (sol("ch2_axes_points", "in_rotated_axes"),), "transposed"),
+    ("ch2_axes_points.passive", lambda: (lambda axis, a: sol("ch2_axes_points", "passive")(axis, a).T,),
+     "transposed"),
+    ("ch3_frames.in_frame_b", lambda: (lambda R_ab, p_a: R_ab @ p_a,), "transposed"),
+    ("ch3_frames.relative", lambda: (lambda R_sa, R_sb: R_sa @ R_sb,), "missing_inverse"),
+    ("ch3_frames.chain", lambda: (sol("ch4_fixed_body", "about_fixed"),), "reversed_order"),
+    ("ch3_frames.R_c", lambda: (rotlib.rot_z(90) @ rotlib.rot_y(-90),), "degrees_as_radians"),
+    ("ch3_frames.R_c", lambda: (rotlib.rot_y(-90, degrees=True) @ rotlib.rot_z(90, degrees=True),),
+     "reversed_order"),
+    ("ch4_fixed_body.about_fixed", lambda: (sol("ch4_fixed_body", "about_body"),), "reversed_order"),
+    ("ch4_fixed_body.about_body", lambda: (sol("ch4_fixed_body", "about_fixed"),), "reversed_order"),
+    ("ch4_fixed_body.figure_3_9", lambda: (sol("ch4_fixed_body", "about_body_z"),
+                                           sol("ch4_fixed_body", "about_space_z")), "reversed_order"),
+    ("ch4_fixed_body.passive_body_xyz",
+     lambda: (lambda f, t, p: rotlib.passive_x(f) @ rotlib.passive_y(t) @ rotlib.passive_z(p),),
+     "reversed_order"),
+    ("ch4_fixed_body.passive_body_xyz",
+     lambda: (lambda f, t, p: rotlib.rot_x(f) @ rotlib.rot_y(t) @ rotlib.rot_z(p),), "transposed"),
+    ("ch5_euler.zyx_euler",
+     lambda: (lambda a, b, g: sol("ch5_euler", "zyx_euler")(*np.radians([a, b, g])),),
+     "radians_as_degrees"),
+    ("ch5_euler.zyx_euler",
+     lambda: (lambda a, b, g: sol("ch5_euler", "zyx_euler")(*np.degrees([a, b, g])),),
+     "degrees_as_radians"),
+    ("ch5_euler.zyx_euler", lambda: (lambda a, b, g: sol("ch5_euler", "zyx_euler")(a, -b, g),),
+     "sign_flipped"),
+    ("ch5_euler.zyx_euler",
+     lambda: (lambda a, b, g: rotlib.rot_x(g) @ rotlib.rot_y(b) @ rotlib.rot_z(a),), "reversed_order"),
+    ("ch5_euler.xyz_fixed", lambda: (sol("ch5_euler", "zyx_euler"),), "angle_order"),
+    ("ch5_euler.my_sequence", lambda: ("zyz", sol("ch5_euler", "my_euler")), "reversed_order"),
+    ("ch6_inverse.zyx_inverse", lambda: (atan_inverse,), "atan_quadrant"),
+    ("ch6_inverse.zyx_inverse", lambda: (lambda R: np.degrees(sol("ch6_inverse", "zyx_inverse")(R)),),
+     "answer_in_degrees"),
+    ("ch6_inverse.gimbal_lock", lambda: (lambda R: np.degrees(sol("ch6_inverse", "zyx_inverse")(R)),),
+     "answer_in_degrees"),
+    ("ch6_inverse.zyx_inverse", lambda: (lambda R: sol("ch6_inverse", "zyx_inverse")(R.T),),
+     "transposed"),
+    ("ch6_inverse.zyx_inverse", lambda: (lambda R: sol("ch6_inverse", "zyx_inverse")(R)[::-1],),
+     "angle_order"),
+    ("ch6_inverse.is_locked", lambda: (lambda R, tol=1e-6: bool(math.hypot(R[0, 0], R[1, 0]) == 0),),
+     "no_tolerance"),
+    ("ch7_rodrigues.rodrigues", lambda: (rodrigues_unnormalised,), "unnormalised_axis"),
+    ("ch7_rodrigues.rodrigues", lambda: (lambda k, t: sol("ch7_rodrigues", "rodrigues")(k, -t),),
+     "transposed"),
+    ("ch7_rodrigues.rodrigues",
+     lambda: (lambda k, t: sol("ch7_rodrigues", "rodrigues")(k, np.radians(t)),), "radians_as_degrees"),
+    ("ch7_rodrigues.axis_angle",
+     lambda: (lambda R: (3 * sol("ch7_rodrigues", "axis_angle")(R)[0], sol("ch7_rodrigues", "axis_angle")(R)[1]),),
+     "axis_not_unit"),
+    ("ch7_rodrigues.axis_angle",
+     lambda: (lambda R: (sol("ch7_rodrigues", "axis_angle")(R)[0], np.degrees(sol("ch7_rodrigues", "axis_angle")(R)[1])),),
+     "answer_in_degrees"),
+    ("ch7_rodrigues.five_rotations", lambda: (five_as_printed,), "notes_typo"),
+    ("ch1_so3.is_rotation", lambda: (orthonormal_only,), "accepts_reflection"),
+    ("ch1_so3.is_rotation", lambda: (exact_is_rotation,), "no_tolerance"),
+    ("ch1_so3.classify", lambda: (lambda M: "rotation" if np.linalg.det(M) > 0 else "reflection",),
+     "det_only"),
+    ("ch1_so3.so2", lambda: (lambda t: sol("ch1_so3", "so2")(t).T,), "transposed"),
+]
+
+
+def test_every_recognised_mistake_is_tested():
+    scored = {key for key, m in MISTAKES.items() if m.score > 0}
+    assert scored == {key for _, _, key in MISTAKEN}
+
+
+@pytest.mark.parametrize("exercise, build, key", MISTAKEN,
+                         ids=[f"{e}-{k}" for e, _, k in MISTAKEN])
+def test_a_mistake_gets_its_message_and_intended_score(exercise, build, key):
+    variants = [t for t in TASK_IDS if t.rsplit(".", 1)[0] == exercise]
+    assert variants
+    for task_id in variants:
+        result = verdict(task_id, *build())
+        assert result.fraction == MISTAKES[key].score, (task_id, result.message)
+        assert MISTAKES[key].message in result.message
+
+
+def naive_inverse(R):
+    cb = math.hypot(R[0, 0], R[1, 0])
+    beta = math.atan2(-R[2, 0], cb)
+    return (math.atan2(R[1, 0] / cb, R[0, 0] / cb) if cb else math.nan, beta,
+            math.atan2(R[2, 1] / cb, R[2, 2] / cb) if cb else math.nan)
+
+
+def textbook_axis_angle(R):
+    theta = math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))
+    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return v / (2 * math.sin(theta)), theta
+
+
+@pytest.mark.parametrize("task_id, function, edge, hint", [
+    ("ch6_inverse.gimbal_lock.hidden", naive_inverse, "gimbal lock, β = +90°", "choose α = 0"),
+    ("ch6_inverse.gimbal_lock.examples", naive_inverse, "gimbal lock, β = -90°", "choose α = 0"),
+    ("ch7_rodrigues.axis_angle.hidden", textbook_axis_angle, "θ = π", "from the diagonal"),
+    ("ch7_rodrigues.axis_angle.examples", textbook_axis_angle, "θ = 0", "any unit axis"),
+])
+def test_right_except_at_the_edges_earns_the_share_right(task_id, function, edge, hint):
+    task = get_task(task_id)
+    cases = make_cases(task, seed_for(task_id))
+    answers = run_probe(task, (function,), cases)
+    result = task.judge(cases, answers)
+    scores = [task.judge([c], [a]).fraction for c, a in zip(cases, answers)]
+    right = scores.count(1.0)
+    assert 0 < right < len(cases)
+    # Each case earns 1 if right, a recognised slip's score, else 0; the verdict is the mean.
+    assert result.fraction == pytest.approx(sum(scores) / len(cases), abs=1e-6)
+    if task_id.startswith("ch6"):
+        assert result.fraction == pytest.approx(right / len(cases), abs=1e-6)
+    assert edge in result.message and hint in result.message
+
+
+def test_a_constant_guess_earns_nothing_on_true_false_exercises():
+    for task_id in ("ch1_so3.is_rotation.hidden", "ch6_inverse.is_locked.hidden"):
+        for guess in (True, False):
+            assert verdict(task_id, lambda *args, g=guess: g).fraction == 0.0
+
+
+def test_zero_score_answers_say_what_is_wrong():
+    assert "expected shape (3, 3)" in verdict("ch5_euler.zyx_euler.examples", lambda a, b, g: [1.0, 2.0]).message
+    wrong = verdict("ch5_euler.zyx_euler.examples", lambda a, b, g: 2 * rotlib.rot_z(a))
+    assert wrong.fraction == 0.0 and "not a rotation matrix" in wrong.message
+    assert "it returned a str" in verdict("ch1_so3.counts.examples", "9, 6, 3").message
+    counts = verdict("ch1_so3.counts.examples", (9, 9, 0))
+    assert counts.fraction == 0.0 and "R^T R = I is symmetric" in counts.message
+    choice = verdict("ch5_euler.my_sequence.examples", "ZYX", sol("ch5_euler", "zyx_euler"))
+    assert choice.fraction == 0.0 and "other than 'ZYX'" in choice.message
+
+
+FORBIDDEN = [t for t in TASK_IDS if get_task(t).forbidden]
+
+
+def caller_of(name):
+    """A student function calling ``rotlib.<name>`` as ``rl.<name>`` and as an imported name."""
+    namespace = {}
+    exec(f"import rotlib as rl\nfrom rotlib import {name}\n"
+         f"def via_module(*args):\n    return rl.{name}(*args)\n"
+         f"def via_name(*args):\n    return {name}(*args)\n", namespace)
+    return namespace["via_module"], namespace["via_name"]
+
+
+@pytest.mark.parametrize("task_id", FORBIDDEN)
+def test_calling_rotlibs_own_version_scores_zero(task_id):
+    name = get_task(task_id).forbidden[0]
+    original = getattr(rotlib, name)
+    for student in caller_of(name):
+        objs = reference(task_id)[:-1] + (student,)
+        result = verdict(task_id, *objs)
+        assert result.fraction == 0.0
+        assert f"calls rotlib.{name}" in result.message
+        assert getattr(rotlib, name) is original  # the tripwire is gone afterwards
+
+
+def test_rotlib_still_works_inside_allowed_calls():
+    # rot_y is allowed in five_rotations; rotlib's own internal calls never trip a wire.
+    assert verdict("ch7_rodrigues.five_rotations.hidden", *reference("ch7_rodrigues.five_rotations.hidden")).fraction == 1.0
+    inverse = lambda R: rotlib.matrix_to_euler(R, "ZYX")  # noqa: E731
+    assert verdict("ch6_inverse.is_locked.examples", lambda R, tol=1e-6: bool(
+        abs(abs(inverse(R)[1]) - np.pi / 2) <= tol)).fraction == 0.0  # but matrix_to_euler is forbidden there
+
+
+GARBAGE = [None, "text", {"error": "x"}, {"forbidden": 3}, [], [[]], [1.0] * 9, [[1.0] * 3] * 3,
+           [[[1.0] * 3] * 3] * 2, [[0.0] * 3, 1.0], {"nonfinite": "nan"}, [[0.0] * 10_000] * 3,
+           [True, False], float("nan"), 1e308, -0.0, {"type": "str", "length": 10**9}]
+
+
+@pytest.mark.parametrize("task_id", TASK_IDS)
+def test_judges_take_any_data(task_id):
+    task = get_task(task_id)
+    cases = make_cases(task, seed_for(task_id))
+    batches = [None, [], "x", [None] * (len(cases) + 1), [{"error": "x"}] * 10_000]
+    batches += [[junk] * len(cases) for junk in GARBAGE]
+    for answers in batches:
+        result = task.judge(cases, answers)
+        assert 0.0 <= result.fraction < 1.0
+        assert "could not judge" not in result.message, (answers, result.message)
+
+
+@pytest.mark.parametrize("task_id", [t for t in TASK_IDS if t.endswith(".hidden")])
+def test_hidden_feedback_never_shows_the_inputs(task_id):
+    task = get_task(task_id)
+    cases = make_cases(task, seed_for(task_id, "student-3"))
+
+    def leaky(*args):
+        raise ValueError(f"input was {args!r}")
+
+    objs = reference(task_id)[:-1] + (leaky,)
+    result = task.judge(cases, run_probe(task, objs, cases))
+    assert "input was" not in result.message and "First wrong case" not in result.message
+    numbers = [a for case in cases for a in case["args"] if not isinstance(a, str)]
+    first = np.ravel(np.asarray(numbers[0], dtype=float))
+    assert not any(f"{x:.4f}" in result.message for x in first if abs(x) > 0.01)
+
+
+@pytest.mark.parametrize("task_id", [t for t in TASK_IDS if t.endswith(".hidden")])
+def test_hidden_cases_depend_on_the_seed_only(task_id):
+    task = get_task(task_id)
+    a, b = (make_cases(task, seed_for(task_id, s)) for s in ("alice", "bob"))
+    assert a == make_cases(task, seed_for(task_id, "alice"))
+    assert a != b
+    labels = {case["label"] for case in a}
+    assert len(labels) >= 2  # random inputs and at least one kind of edge case
