@@ -49,8 +49,10 @@ def as_float_array(x, name, trailing=(), error=ValueError):
     if a.ndim < k or a.shape[a.ndim - k:] != tuple(trailing):
         raise error(f"{name} must have {_describe(trailing)}; got shape {a.shape}")
     if a.ndim == k and a.size <= 16:
-        # One item: math.isfinite on a short list is ~10x cheaper than np.isfinite.
-        finite = all(map(math.isfinite, a.ravel().tolist()))
+        # One item: math on a short list is ~10x cheaper than np.isfinite.  A
+        # finite sum proves every entry finite; otherwise look at each one.
+        flat = a.ravel().tolist()
+        finite = math.isfinite(sum(flat)) or all(map(math.isfinite, flat))
     else:
         finite = bool(np.isfinite(a).all())
     if not finite:
@@ -132,23 +134,19 @@ def check_norm(a, name, what, zero_message, normalize, atol):
     return norm
 
 
-def _with_norm(backend, comps, kernel, n, args):
-    return kernel(backend, comps, *args) + [backend.norm(*comps[:n])]
-
-
 def evaluate_on_unit_vectors(kernel, inputs, out_trailing, args, checks):
-    """Run ``kernel`` like :func:`evaluate`, after :func:`check_norm` on ``inputs[0]``.
+    """Run ``kernel`` like :func:`evaluate` and check the norms of ``inputs[0]``.
 
-    ``checks`` holds the remaining arguments of :func:`check_norm` (name,
-    what, zero_message, normalize, atol).  The norms are computed in the
-    kernel's own pass over memory.
+    The kernel returns its output components followed by the norm of the
+    vector in ``inputs[0]``, which it needs anyway (to normalise it), so the
+    check costs no extra pass over memory.  ``checks`` holds the remaining
+    arguments of :func:`check_norm` (name, what, zero_message, normalize,
+    atol); the outputs are discarded if any vector fails.
     """
     name, what, zero_message, normalize, atol = checks
     atol = check_tolerance(atol)
-    vectors, trailing = inputs[0]
     try:
-        out, norm = evaluate(_with_norm, inputs, out_trailing, args=(kernel, trailing[0], args),
-                             extra=[((), np.float64)])
+        out, norm = evaluate(kernel, inputs, out_trailing, args=args, extra=[((), np.float64)])
     except ZeroDivisionError:  # one zero vector, in the math module
         norm = 0.0
     _raise_unless_unit(norm, name, what, zero_message, normalize, atol)

@@ -34,18 +34,25 @@ from .quaternion import quat_from_matrix_kernel
 __all__ = ["axis_angle_to_matrix", "matrix_to_axis_angle"]
 
 
-def rodrigues_kernel(backend, c, degrees):
-    """Row-major entries of Rodrigues' formula for the axis (kx, ky, kz) / |k|."""
-    kx, ky, kz, theta = c
+def rodrigues_entries(kx, ky, kz, s, c):
+    """Row-major entries of Rodrigues' formula, unit axis (kx, ky, kz), s = sin θ, c = cos θ."""
+    v = 1.0 - c
+    kxv, kyv, kzv = kx * v, ky * v, kz * v
+    xy, xz, yz = kxv * ky, kxv * kz, kyv * kz
+    sx, sy, sz = kx * s, ky * s, kz * s
+    return [kxv * kx + c, xy - sz, xz + sy,
+            xy + sz, kyv * ky + c, yz - sx,
+            xz - sy, yz + sx, kzv * kz + c]
+
+
+def _axis_angle_kernel(backend, comps, degrees):
+    """Rodrigues' entries for the axis divided by its norm, then that norm."""
+    kx, ky, kz, theta = comps
     # Within atol of unit length (or normalize=True): divide by the norm so the
     # result is orthogonal to rounding error, not to atol.
     norm = backend.norm(kx, ky, kz)
-    kx, ky, kz = kx / norm, ky / norm, kz / norm
     s, c = backend.sincos(theta, degrees)
-    v = 1.0 - c
-    return [kx * kx * v + c, kx * ky * v - kz * s, kx * kz * v + ky * s,
-            kx * ky * v + kz * s, ky * ky * v + c, ky * kz * v - kx * s,
-            kx * kz * v - ky * s, ky * kz * v + kx * s, kz * kz * v + c]
+    return rodrigues_entries(kx / norm, ky / norm, kz / norm, s, c) + [norm]
 
 
 def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9):
@@ -104,7 +111,7 @@ def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=1e-9)
                              "do not broadcast together") from None
         k, theta = np.broadcast_to(k, batch + (3,)), np.broadcast_to(theta, batch)
     checks = ("axis", "a unit vector", "a rotation axis must have a direction", normalize, atol)
-    return evaluate_on_unit_vectors(rodrigues_kernel, [(k, (3,)), (theta, ())], (3, 3),
+    return evaluate_on_unit_vectors(_axis_angle_kernel, [(k, (3,)), (theta, ())], (3, 3),
                                     (degrees,), checks)
 
 

@@ -207,24 +207,36 @@ def _canonical(r, conv):
     return [-r[dst] if flip else r[dst] for dst, flip in zip(conv.dest, conv.flip)]
 
 
+def _first_angle_pair(m, proper):
+    """(sin-like, cos-like) entries that fix the first angle: cβ (sin a, cos a) or sβ (...)."""
+    return (m[3], -m[6]) if proper else (-m[5], m[8])
+
+
 def _lock_measure(backend, m, proper):
-    """cos β (Tait-Bryan) or sin β (proper), computed from the canonical entries."""
-    return backend.hypot(m[3], m[6]) if proper else backend.hypot(m[5], m[8])
+    """cos β (Tait-Bryan) or sin β (proper), computed from the canonical entries.
+
+    A plain square root, not hypot (5x slower): entries small enough to
+    underflow when squared (< 1e-154) are far inside the lock band anyway.
+    """
+    y, x = _first_angle_pair(m, proper)
+    return backend.sqrt(y * y + x * x)
 
 
 def _inverse_kernel(backend, r, conv):
     m = _canonical(r, conv)
+    y, x = _first_angle_pair(m, conv.proper)
     h = _lock_measure(backend, m, conv.proper)
     locked = h <= _LOCK_EPS
+    # The first angle a = atan2(y, x), and its sine and cosine without trig.
+    safe = backend.where(locked, 1.0, h)
+    sa = backend.where(locked, 0.0, y / safe)
+    ca = backend.where(locked, 1.0, x / safe)
+    a = backend.where(locked, 0.0, backend.atan2(y, x))
     if conv.proper:
-        a = backend.where(locked, 0.0, backend.atan2(m[3], -m[6]))
         b = backend.atan2(h, m[0])
-        sa, ca = backend.sin(a), backend.cos(a)
         c = backend.atan2(-(ca * m[5] + sa * m[8]), ca * m[4] + sa * m[7])
     else:
-        a = backend.where(locked, 0.0, backend.atan2(-m[5], m[8]))
         b = backend.atan2(m[2], h)
-        sa, ca = backend.sin(a), backend.cos(a)
         c = conv.sign * backend.atan2(ca * m[3] + sa * m[6], ca * m[4] + sa * m[7])
     # atan2 can return -π (for a -0.0 argument, or after the sign above);
     # the documented range is (-π, π].

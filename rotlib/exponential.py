@@ -19,7 +19,7 @@ import numpy as np
 
 from ._backend import evaluate
 from ._validate import any_true, as_float_array, at_first, check_tolerance, first_value
-from .axis_angle import axis_angle_kernel, rodrigues_kernel
+from .axis_angle import axis_angle_kernel, rodrigues_entries
 from .matrix import evaluate_on_rotations
 
 __all__ = ["skew", "unskew", "rotvec_to_matrix", "matrix_to_rotvec"]
@@ -98,9 +98,12 @@ def unskew(S, atol=1e-9):
 def _exp_kernel(backend, v, degrees):
     x, y, z = v
     theta = backend.norm(x, y, z)
-    # θ = 0 is the identity whatever the axis; axis ẑ there avoids 0/0.
-    z = backend.where(theta > 0.0, z, 1.0)
-    return rodrigues_kernel(backend, [x, y, z, theta], degrees)
+    nonzero = theta > 0.0
+    # θ = 0 is the identity whatever the axis: take ẑ there rather than 0/0.
+    safe = backend.where(nonzero, theta, 1.0)
+    kz = backend.where(nonzero, z / safe, 1.0)
+    s, c = backend.sincos(theta, degrees)
+    return rodrigues_entries(x / safe, y / safe, kz, s, c)
 
 
 def _log_kernel(backend, r):

@@ -68,21 +68,23 @@ def quat_from_matrix_kernel(backend, r):
     return [w, x, y, z]
 
 
-def matrix_from_quat_kernel(backend, q):
-    """Row-major matrix entries of the rotation by the nonzero quaternion (w, x, y, z).
+def _matrix_and_norm_kernel(backend, q):
+    """Row-major entries of the rotation by the nonzero quaternion (w, x, y, z), then |q|.
 
     Scaling by ``2 / |q|^2`` makes the result orthogonal to rounding for any
     nonzero ``q``.
     """
     w, x, y, z = q
-    t = 2.0 / (w * w + x * x + y * y + z * z)
+    n2 = w * w + x * x + y * y + z * z
+    t = 2.0 / n2
     tx, ty, tz = t * x, t * y, t * z
     xx, yy, zz = tx * x, ty * y, tz * z
     xy, xz, yz = tx * y, tx * z, ty * z
     wx, wy, wz = tx * w, ty * w, tz * w
     return [1.0 - (yy + zz), xy - wz, xz + wy,
             xy + wz, 1.0 - (xx + zz), yz - wx,
-            xz - wy, yz + wx, 1.0 - (xx + yy)]
+            xz - wy, yz + wx, 1.0 - (xx + yy),
+            backend.norm_from_squares(n2, q)]
 
 
 _QUATERNION_CHECKS = ("a unit quaternion (w, x, y, z)", "a zero quaternion is no rotation")
@@ -132,7 +134,7 @@ def quat_to_matrix(q, normalize=False, atol=1e-9):
     a = as_float_array(q, "q", (4,))
     if normalize:  # scale first: |q|^2 in the kernel would underflow for tiny q
         a = a / check_norm(a, "q", *_QUATERNION_CHECKS, True, atol)[..., None]
-    return evaluate_on_unit_vectors(matrix_from_quat_kernel, [(a, (4,))], (3, 3), (),
+    return evaluate_on_unit_vectors(_matrix_and_norm_kernel, [(a, (4,))], (3, 3), (),
                                     ("q", *_QUATERNION_CHECKS, normalize, atol))
 
 

@@ -70,7 +70,8 @@ def test_batch_shapes_and_single_equals_batch(rng):
     R = rl.rot_x(theta)
     assert R.shape == (4, 5, 3, 3) and R.dtype == np.float64
     assert rl.rot_x(theta[2, 3]).shape == (3, 3)
-    np.testing.assert_array_equal(R[2, 3], rl.rot_x(theta[2, 3]))
+    # One angle runs on math, a batch on numpy: equal to the last bit or two.
+    np.testing.assert_allclose(R[2, 3], rl.rot_x(theta[2, 3]), rtol=1e-15, atol=1e-15)
     assert rl.rot_2d(theta).shape == (4, 5, 2, 2)
 
 
