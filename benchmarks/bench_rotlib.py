@@ -9,11 +9,16 @@ For each operation it prints the best-of-``repeat`` wall time for a batch of
 for the nearest scipy equivalent, and the ratio scipy / rotlib (> 1 means
 rotlib is faster).  scipy's ``Rotation`` holds quaternions, so its rows
 include building the ``Rotation`` object, as a user's code would.
+
+Then it measures accuracy the same way for both: the worst backward error
+``‖R(angles(R)) − R‖_F`` of matrix -> Euler angles -> matrix over all 24
+conventions at distances 1e-1 ... 1e-15 and 0 from gimbal lock.
 """
 
 import argparse
 import platform
 import timeit
+import warnings
 
 import numpy as np
 import scipy
@@ -71,6 +76,29 @@ def cases(n, rng):
     ]
 
 
+def lock_accuracy(rng, n=200):
+    """Worst backward error of the Euler inverse near gimbal lock: (rotlib, scipy)."""
+    worst = {"rotlib": 0.0, "scipy": 0.0}
+    for seq in rl.EULER_SEQUENCES:
+        proper = seq[0].lower() == seq[2].lower()
+        for d in [10.0 ** -k for k in range(1, 16)] + [0.0]:
+            for lock in (1, -1):
+                angles = rng.uniform(-np.pi, np.pi, (n, 3))
+                if proper:
+                    angles[:, 1] = d if lock > 0 else np.pi - d
+                else:
+                    angles[:, 1] = lock * (np.pi / 2 - d)
+                R = rl.euler_to_matrix(angles, seq)
+                ours = rl.euler_to_matrix(rl.matrix_to_euler(R, seq), seq)
+                with warnings.catch_warnings():  # scipy warns at every lock
+                    warnings.simplefilter("ignore")
+                    theirs = Rotation.from_euler(seq, Rotation.from_matrix(R).as_euler(seq))
+                for name, rebuilt in (("rotlib", ours), ("scipy", theirs.as_matrix())):
+                    err = np.linalg.norm(rebuilt - R, axis=(-2, -1)).max()
+                    worst[name] = max(worst[name], err)
+    return worst["rotlib"], worst["scipy"]
+
+
 def first(arg):
     return tuple(a[0] for a in arg) if isinstance(arg, tuple) else arg[0]
 
@@ -96,6 +124,9 @@ def main():
         print(f"| {name:36} | {t_ours * 1e3:9.1f} ms | {t_theirs * 1e3:9.1f} ms | "
               f"{t_theirs / t_ours:5.1f}x | {s_ours * 1e6:10.2f} us | {s_theirs * 1e6:9.2f} us | "
               f"{s_theirs / s_ours:5.1f}x |")
+    ours, theirs = lock_accuracy(rng)
+    print(f"\nworst backward error ‖R(angles(R)) - R‖_F near gimbal lock, 24 conventions, "
+          f"d = 1e-1 ... 1e-15, 0: rotlib {ours:.1e}, scipy {theirs:.1e}")
 
 
 if __name__ == "__main__":

@@ -64,13 +64,9 @@ def _numpy_sincos(x):
 class _Scalar:
     """Kernel functions on Python floats."""
 
-    sin = staticmethod(math.sin)
-    cos = staticmethod(math.cos)
     atan2 = staticmethod(math.atan2)
-    hypot = staticmethod(math.hypot)
     sqrt = staticmethod(math.sqrt)
     copysign = staticmethod(math.copysign)
-    floor = staticmethod(math.floor)
 
     norm = staticmethod(math.hypot)  # Euclidean norm of its arguments, no under/overflow
 
@@ -100,13 +96,9 @@ class _Scalar:
 class _Array:
     """Kernel functions on numpy arrays (any batch shape)."""
 
-    sin = staticmethod(np.sin)
-    cos = staticmethod(np.cos)
     atan2 = staticmethod(np.arctan2)
-    hypot = staticmethod(np.hypot)
     sqrt = staticmethod(np.sqrt)
     copysign = staticmethod(np.copysign)
-    floor = staticmethod(np.floor)
     where = staticmethod(np.where)
     any = staticmethod(np.any)
 
