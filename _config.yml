@@ -14,6 +14,16 @@ exclude_patterns:
   - README.md
   - "**/.ipynb_checkpoints"
   - book/_vendor
+  # caches and nbgrader's generated folders, which hold .md and .ipynb files
+  - .pytest_cache
+  - .hypothesis
+  - .ruff_cache
+  - node_modules
+  - release
+  - submitted
+  - autograded
+  - feedback
+  - source
 
 execute:
   execute_notebooks: cache
@@ -42,6 +52,9 @@ launch_buttons:
   binderhub_url: ""
   thebe: false
 
+bibtex_bibfiles:
+  - book/references.bib
+
 latex:
   latex_documents:
     targetname: rotations-in-3d.tex
@@ -50,7 +63,13 @@ sphinx:
   extra_extensions:
     - sphinx_exercise
     - sphinx_proof
+  local_extensions:
+    notebook_download: book/_ext
+    no_thebe: book/_ext
   config:
+    # pydata-sphinx-theme logs a console error on a first visit without it.
+    html_context:
+      default_mode: auto
     html_static_path: [book/_vendor]
     mathjax_path: mathjax/tex-mml-chtml.js
     nb_ipywidgets_js:

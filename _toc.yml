@@ -1,3 +1,22 @@
-# Table of contents: one chapter per group of worked examples.
+# Table of contents: the front matter, one chapter per group of worked
+# examples (SEEDS.md E1-E22), and the reference pages.
 format: jb-book
 root: book/intro
+parts:
+  - caption: Start here
+    chapters:
+      - file: book/notation
+  - caption: Chapters
+    numbered: true
+    chapters:
+      - file: book/so3
+      - file: book/axes_vs_points
+      - file: book/frames
+      - file: book/fixed_vs_body
+      - file: book/euler_angles
+      - file: book/gimbal_lock
+      - file: book/angle_axis
+  - caption: Reference
+    chapters:
+      - file: book/glossary
+      - file: book/references

@@ -1,0 +1,203 @@
+"""Drawing helpers for the book's figures: frames and vectors, in 2-D and 3-D.
+
+Every chapter draws the same things (a frame's three axes, a vector, a
+turn about an axis), so they are drawn here once, in one visual language:
+
+* a frame is its rotation matrix: the columns of ``R`` are its x, y and z
+  axes written in the reference frame (the active convention of rotlib);
+* each axis carries a text label (``x_b``, ``y_b``, ...), so frames and axes
+  are told apart by their labels and line styles, never by colour alone;
+* the reference frame is drawn thin and dashed, the moving frames solid.
+
+The functions take a matplotlib ``Axes`` and draw on it; they return nothing
+or the ``Axes`` they made.  A page that downloads as a notebook needs this
+file next to it (it lives in the course repository's ``book/`` folder).
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import rotlib
+
+__all__ = ["axes_2d", "axes_3d", "draw_arc", "draw_frame", "draw_frame_2d", "draw_vector",
+           "draw_vector_2d", "show"]
+
+# Colour-blind-safe hues (Okabe-Ito) for x, y, z; labels carry the meaning.
+AXIS_COLOURS = ("#D55E00", "#009E73", "#0072B2")
+POINT_COLOUR = "#CC79A7"
+
+
+def axes_3d(fig, position=111, title=None, limit=1.2, view=(22, 35)):
+    """Add a 3-D axes with equal scales, hidden panes and a chosen viewpoint.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    position : int or tuple, optional
+        Subplot position, as for ``fig.add_subplot``.
+    title : str, optional
+    limit : float, optional
+        Half-width of the cube shown.
+    view : tuple of float, optional
+        ``(elevation, azimuth)`` in degrees.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+    """
+    ax = fig.add_subplot(*(position if isinstance(position, tuple) else (position,)),
+                         projection="3d")
+    ax.set(xlim=(-limit, limit), ylim=(-limit, limit), zlim=(-limit, limit),
+           xlabel="x", ylabel="y", zlabel="z")
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(*view)
+    for pane in (ax.xaxis.pane, ax.yaxis.pane, ax.zaxis.pane):
+        pane.set_alpha(0.0)
+    ax.tick_params(labelsize=7)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return ax
+
+
+def draw_frame(ax, R, name, origin=(0.0, 0.0, 0.0), length=1.0, reference=False):
+    """Draw the frame whose axes are the columns of ``R``, each axis labelled.
+
+    Parameters
+    ----------
+    ax : Axes3D
+    R : array_like, shape (3, 3)
+        Orientation of the frame: its columns are the frame's x, y, z axes.
+    name : str
+        Subscript of the labels, e.g. ``"b"`` gives x_b, y_b, z_b (drawn as
+        mathtext, so ``"b'"`` and ``r"\\{s\\}"``-style names work).
+    origin : array_like, shape (3,), optional
+    length : float, optional
+        Length of each drawn axis.
+    reference : bool, optional
+        Draw as the reference frame: thin, dashed, grey labels.
+    """
+    R = np.asarray(R, dtype=float)
+    o = np.asarray(origin, dtype=float)
+    style = {"linestyle": "--", "linewidth": 1.0, "alpha": 0.6} if reference else {"linewidth": 2.2}
+    for column, (letter, colour) in enumerate(zip("xyz", AXIS_COLOURS)):
+        tip = o + length * R[:, column]
+        ax.plot(*np.stack([o, tip]).T, color=colour, **style)
+        ax.scatter(*tip, color=colour, s=8 if reference else 14, depthshade=False)
+        ax.text(*(o + 1.12 * length * R[:, column]), f"${letter}_{{{name}}}$",
+                color="0.35" if reference else colour, fontsize=9 if reference else 11,
+                ha="center", va="center")
+
+
+def draw_vector(ax, v, label, origin=(0.0, 0.0, 0.0), colour=POINT_COLOUR):
+    """Draw the vector ``v`` from ``origin`` as an arrow with a text label.
+
+    Parameters
+    ----------
+    ax : Axes3D
+    v : array_like, shape (3,)
+    label : str
+        Text at the tip (mathtext allowed).
+    origin : array_like, shape (3,), optional
+    colour : str, optional
+    """
+    o = np.asarray(origin, dtype=float)
+    v = np.asarray(v, dtype=float)
+    ax.quiver(*o, *v, color=colour, linewidth=2.0, arrow_length_ratio=0.12)
+    ax.text(*(o + 1.08 * v), label, color=colour, fontsize=11)
+
+
+def draw_arc(ax, axis, start, angle, radius=0.45, colour="0.25", label=None):
+    """Draw the turn by ``angle`` (radians) about the unit ``axis``, from ``start``.
+
+    The arc is traced by rotating ``radius * start`` about ``axis`` with
+    Rodrigues' formula, so it shows the sense of a positive (or negative)
+    angle; an arrowhead marks its end.
+
+    Parameters
+    ----------
+    ax : Axes3D
+    axis : array_like, shape (3,)
+        Unit vector; ``start`` should be perpendicular to it.
+    start : array_like, shape (3,)
+        Unit vector where the arc begins.
+    angle : float
+        Signed angle in radians.
+    radius : float, optional
+    colour : str, optional
+    label : str, optional
+        Text placed at the middle of the arc.
+    """
+    ts = np.linspace(0.0, angle, 40)
+    points = rotlib.axis_angle_to_matrix(np.broadcast_to(axis, (ts.size, 3)), ts) @ (
+        radius * np.asarray(start, dtype=float))
+    ax.plot(*points.T, color=colour, linewidth=1.4)
+    ax.quiver(*points[-2], *(points[-1] - points[-2]), color=colour, linewidth=1.4,
+              arrow_length_ratio=3.0, length=1.0)
+    if label:
+        ax.text(*(1.15 * points[ts.size // 2]), label, color=colour, fontsize=10)
+
+
+def axes_2d(ax, limit=4.0, title=None):
+    """Prepare a 2-D axes: equal scales, a light grid, the given half-width.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    limit : float, optional
+    title : str, optional
+    """
+    ax.set(xlim=(-limit, limit), ylim=(-limit, limit), aspect="equal")
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.axhline(0, color="0.8", linewidth=0.6)
+    ax.axvline(0, color="0.8", linewidth=0.6)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def draw_frame_2d(ax, R2, name, length=3.0, reference=False):
+    """Draw a planar frame: the columns of the 2x2 matrix ``R2`` as labelled axes.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    R2 : array_like, shape (2, 2)
+        Its columns are the frame's x and y axes.
+    name : str
+        Label subscript, as in :func:`draw_frame`.
+    length : float, optional
+    reference : bool, optional
+        Draw as the reference frame (thin, dashed).
+    """
+    R2 = np.asarray(R2, dtype=float)
+    style = {"linestyle": "--", "linewidth": 1.0} if reference else {"linewidth": 2.0}
+    for column, (letter, colour) in enumerate(zip("xy", AXIS_COLOURS)):
+        tip = length * R2[:, column]
+        ax.annotate("", xy=tip, xytext=(0, 0),
+                    arrowprops={"arrowstyle": "-|>", "color": colour, "shrinkA": 0, "shrinkB": 0,
+                                **style})
+        ax.text(*(1.1 * tip), f"${letter}_{{{name}}}$", color=colour, fontsize=11,
+                ha="center", va="center")
+
+
+def draw_vector_2d(ax, v, label, colour=POINT_COLOUR):
+    """Draw the planar vector ``v`` from the origin, with a label at its tip.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    v : array_like, shape (2,)
+    label : str
+    colour : str, optional
+    """
+    v = np.asarray(v, dtype=float)
+    ax.annotate("", xy=v, xytext=(0, 0),
+                arrowprops={"arrowstyle": "-|>", "color": colour, "linewidth": 2.0, "shrinkA": 0,
+                            "shrinkB": 0})
+    ax.plot(*v, "o", color=colour, markersize=5)
+    ax.text(v[0] + 0.15, v[1] + 0.15, label, color=colour, fontsize=11)
+
+
+def show(fig):
+    """Tighten the layout and display ``fig`` (inline in a notebook or on the page)."""
+    fig.tight_layout()
+    plt.show()

@@ -1,0 +1,26 @@
+"""Symbolic elementary rotations, for the derivations in the book (sympy).
+
+The active matrices of Craig's eq. 2.63 and Lynch & Park's ``Rot(x̂, θ)``,
+``Rot(ŷ, θ)``, ``Rot(ẑ, θ)``, with sympy entries, so a chapter can multiply
+a sequence out exactly (eqs. 2.64 and 2.80) and then check the result
+numerically against rotlib, which computes the same matrices in floating point.
+"""
+
+import sympy as sp
+
+__all__ = ["rot_x", "rot_y", "rot_z"]
+
+
+def rot_x(t):
+    """Active rotation by the sympy expression ``t`` about x, as a ``sympy.Matrix``."""
+    return sp.Matrix([[1, 0, 0], [0, sp.cos(t), -sp.sin(t)], [0, sp.sin(t), sp.cos(t)]])
+
+
+def rot_y(t):
+    """Active rotation by the sympy expression ``t`` about y, as a ``sympy.Matrix``."""
+    return sp.Matrix([[sp.cos(t), 0, sp.sin(t)], [0, 1, 0], [-sp.sin(t), 0, sp.cos(t)]])
+
+
+def rot_z(t):
+    """Active rotation by the sympy expression ``t`` about z, as a ``sympy.Matrix``."""
+    return sp.Matrix([[sp.cos(t), -sp.sin(t), 0], [sp.sin(t), sp.cos(t), 0], [0, 0, 1]])

@@ -1,0 +1,202 @@
+"""The built course site: every chapter executed, the source notes' numbers on
+the pages, nothing loaded from another host, and the reader features present.
+
+All tests but the last use the ``built_site`` fixture (``tests/conftest.py``),
+which builds the book with warnings as errors, as ``make site`` does.
+"""
+
+import json
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def toc_pages():
+    """Every page of ``_toc.yml`` ("book/so3", ...), in reading order."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    return [toc["root"]] + [chapter["file"] for part in toc["parts"] for chapter in part["chapters"]]
+
+
+def is_notebook(page):
+    """Whether the page is a MyST notebook (executed at build time)."""
+    source = (ROOT / f"{page}.md").read_text()
+    return source.startswith("---\n") and "kernelspec:" in source.split("\n---\n", 1)[0]
+
+
+PAGES = toc_pages()
+NOTEBOOKS = [page for page in PAGES if is_notebook(page)]
+CHAPTERS = [chapter["file"] for part in yaml.safe_load((ROOT / "_toc.yml").read_text())["parts"]
+            if part.get("numbered") for chapter in part["chapters"]]
+
+
+class _OutputText(HTMLParser):
+    """Collects the text inside a page's code-cell outputs (``div.cell_output``)."""
+
+    def __init__(self):
+        super().__init__()
+        self.depth = 0  # > 0 while inside an output: the number of open divs there
+        self.parts = []
+
+    def handle_starttag(self, tag, attrs):
+        if tag != "div":
+            return
+        if self.depth:
+            self.depth += 1
+        elif "cell_output" in (dict(attrs).get("class") or "").split():
+            self.depth = 1
+
+    def handle_endtag(self, tag):
+        if tag == "div" and self.depth:
+            self.depth -= 1
+
+    def handle_data(self, data):
+        if self.depth:
+            self.parts.append(data)
+
+
+def output_text(html):
+    """The text of all code-cell outputs of a page, whitespace collapsed."""
+    parser = _OutputText()
+    parser.feed(html)
+    return re.sub(r"\s+", " ", " ".join(parser.parts))
+
+
+def page_html(site, page):
+    return (site / f"{page}.html").read_text(encoding="utf-8")
+
+
+def test_every_page_of_the_toc_is_a_chapter_notebook_or_reference():
+    assert len(CHAPTERS) == 7
+    assert set(CHAPTERS) <= set(NOTEBOOKS)
+
+
+@pytest.mark.parametrize("page", NOTEBOOKS)
+def test_chapter_executed_without_errors(built_site, page):
+    # The notebook the site offers for download: the page as executed at build time.
+    notebook = json.loads((built_site / "_sources" / f"{page}.ipynb").read_text())
+    code = [cell for cell in notebook["cells"] if cell["cell_type"] == "code"]
+    assert code, f"{page} has no code cells"
+    for cell in code:
+        source = "".join(cell["source"])[:80]
+        assert cell["execution_count"] is not None, f"{page}: cell not executed: {source!r}"
+        for output in cell["outputs"]:
+            assert output["output_type"] != "error", f"{page}: cell raised: {source!r}"
+            assert output.get("name") != "stderr", f"{page}: cell wrote to stderr: {source!r}"
+    assert "cell_output" in page_html(built_site, page)
+
+
+# The worked examples' numbers (SEEDS.md E1-E22) as the pages print them.
+SEED_OUTPUTS = {
+    "book/so3": [                                                        # E8, E16, E17
+        "rank: 6 free directions: 3",
+        "det = -1.0 is a rotation: False",
+        "angle recovered: 150.0 degrees",
+        "pairs with R1R2 = R2R1 : 0 of 1000",
+    ],
+    "book/axes_vs_points": [                                             # E1-E5
+        "row 1, column 3: -0.5",
+        "rows of T_z are i_B, j_B, k_B: True",
+        "p_B = [3.536 0.707 0. ]",
+        "p_A = [-0.707 3.536 0. ]",
+        "active rotation of (2, 3, 0) by +45°: [-0.707 3.536 0. ]",
+    ],
+    "book/frames": [                                                     # E18-E20
+        "R_b = [[ 0 -1 0] [ 1 0 0] [ 0 0 1]]",
+        "R_c = [[ 0 -1 0] [ 0 0 -1] [ 1 0 0]]",
+        "p_a = [1 1 0] p_b = [ 1 -1 0] p_c = [ 0 -1 -1]",
+        "R_ac R_ca = I: True",
+        "R_xy R_yz = R_xz for all 27 chains: True",
+    ],
+    "book/fixed_vs_body": [                                              # E6, E7, E22
+        "R R_sb = [[0 0 1] [1 0 0] [0 1 0]]",
+        "R_sb R = [[ 0 -1 0] [ 0 0 -1] [ 1 0 0]]",
+        "eq. 1.4: [T_ψ][T_θ][T_φ] = (R_X R_Y R_Z)^T: True",
+        "eq. 1.5: [T_φ][T_θ][T_ψ] = (R_Z R_Y R_X)^T: True",
+    ],
+    "book/euler_angles": [                                               # E9, E10, E13
+        "product - (2.64) = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]",
+        "24 conventions:",
+    ],
+    "book/gimbal_lock": [                                                # E11, E12
+        "atan (r21 / r11) = -30.0 degrees",
+        "atan2(r21, r11) = 150.0 degrees",
+        "the β = 90° matrix above matches: True",
+        "one matrix for all four: True",
+        "rotlib picks: [ 0. 90. 30.]",
+    ],
+    "book/angle_axis": [                                                 # E14, E15, E21
+        "five turns - eq. 2.80 = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]",
+        "notes' printed product is 2.80 : False",
+    ],
+}
+
+
+@pytest.mark.parametrize("page", sorted(SEED_OUTPUTS))
+def test_seed_numbers_appear_on_the_page(built_site, page):
+    text = output_text(page_html(built_site, page))
+    missing = [expected for expected in SEED_OUTPUTS[page] if expected not in text]
+    assert not missing, f"{page}: not in the cell outputs: {missing}"
+
+
+def test_every_chapter_has_seed_numbers_checked():
+    assert set(SEED_OUTPUTS) == set(CHAPTERS)
+
+
+# An absolute or protocol-relative URL naming a host; XML namespaces are names, not requests.
+OTHER_HOST = re.compile(r"(?:https?:)?//(?!www\.w3\.org/)[A-Za-z0-9-]+(?:\.[A-Za-z0-9-]+)+")
+# Comments load nothing (the theme's stylesheets cite their sources in them).
+COMMENT = {".html": re.compile(r"<!--.*?-->", re.DOTALL), ".css": re.compile(r"/\*.*?\*/", re.DOTALL)}
+
+
+def test_no_built_page_references_another_host(built_site):
+    files = sorted(built_site.rglob("*.html")) + sorted(built_site.rglob("*.css"))
+    assert len(files) > len(PAGES)
+    offenders = {}
+    for path in files:
+        text = COMMENT[path.suffix].sub("", path.read_text(encoding="utf-8"))
+        found = sorted({m.group(0) for m in OTHER_HOST.finditer(text)})
+        if found:
+            offenders[str(path.relative_to(built_site))] = found[:5]
+    assert not offenders, f"references to other hosts: {offenders}"
+
+
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_figures_have_alt_text(built_site, page):
+    images = re.findall(r"<img\b[^>]*>", page_html(built_site, page))
+    assert images, f"{page} has no figure"
+    for tag in images:
+        alt = re.search(r'alt="([^"]*)"', tag)
+        assert alt and len(alt.group(1)) > 40 and not alt.group(1).endswith(".png"), tag[:120]
+
+
+@pytest.mark.parametrize("page", NOTEBOOKS)
+def test_page_downloads_as_notebook_and_markdown(built_site, page):
+    html = page_html(built_site, page)
+    for suffix in (".ipynb", ".md"):
+        assert f'href="../_sources/{page}{suffix}"' in html, f"{page}: no {suffix} download"
+        assert (built_site / "_sources" / f"{page}{suffix}").is_file()
+
+
+def test_reader_features(built_site):
+    html = page_html(built_site, "book/so3")
+    assert 'class="search-button' in html and (built_site / "search.html").is_file()
+    assert "gimbal" in (built_site / "searchindex.js").read_text()
+    assert "copybutton.js" in html                       # copy buttons on code cells
+    assert 'class="theme-switch' in html                 # light / dark / auto
+    assert 'class="left-prev"' in html and 'class="right-next"' in html
+    assert 'href="#equation-eq-so3-constraints"' in html  # equation links
+    assert 'id="equation-eq-so3-constraints"' in html
+
+
+@pytest.mark.parametrize("page", CHAPTERS)
+def test_graded_notebook_pointer_names_an_assignment(page):
+    source = (ROOT / f"{page}.md").read_text()
+    pointers = re.findall(r"`exercises/(\w+)/(\w+)\.ipynb`", source)
+    assert len(pointers) == 1, f"{page}: expected one pointer to its graded notebook"
+    folder, name = pointers[0]
+    assert folder == name and (ROOT / "exercises" / folder / f"{name}.ipynb").is_file()
