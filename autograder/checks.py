@@ -23,8 +23,9 @@ the function the student wrote, or a value).  A task is three plain functions:
 Two ways of running a check:
 
 * **In a notebook** (the student working, ``nbgrader validate``): ``check``
-  runs all three in the kernel, prints the feedback, and raises
-  :class:`CheckFailed` unless the answers earn full marks.
+  runs all three in the kernel; it prints the feedback when the answers earn
+  full marks, and otherwise raises :class:`CheckFailed` with the feedback as
+  its message (shown under the cell, and in ``nbgrader validate``'s report).
 * **In the grader**: the sandboxed runner installs a *recorder* with
   :func:`set_recorder`; ``check`` then only runs ``probe`` and hands the
   answers to the recorder, which sends them out of the sandbox as data.  The
@@ -85,7 +86,13 @@ class Task:
 
 
 class CheckFailed(AssertionError):
-    """Raised in a notebook when a check does not earn full marks."""
+    """Raised in a notebook when a check does not earn full marks; its message is the feedback."""
+
+    def _render_traceback_(self):
+        # IPython shows these lines instead of a traceback through the checks' own code:
+        # the student reads the feedback, not this module's internals.
+        return [f"{type(self).__name__}: {line}" if i == 0 else line
+                for i, line in enumerate(str(self).splitlines())]
 
 
 _TASKS = {}
@@ -194,7 +201,7 @@ def check(task_id, *objects, seed=None):
         return None
     cases = make_cases(task, seed_for(task_id) if seed is None else seed)
     verdict = task.judge(cases, run_probe(task, objects, cases))
-    print(verdict.message)
     if verdict.fraction < 1.0:
         raise CheckFailed(f"{verdict.fraction:.0%} of the points: {verdict.message}")
+    print(verdict.message)
     return None

@@ -58,14 +58,15 @@ FUNCTION_TASKS = [t for t in TASK_IDS if callable(reference(t)[-1]) and not isin
 
 
 @pytest.mark.parametrize("task_id", FUNCTION_TASKS)
-def test_the_unanswered_stub_earns_nothing_and_says_why(task_id, capsys):
+def test_the_unanswered_stub_earns_nothing_and_says_why(task_id):
     objs = reference(task_id)[:-1] + (raise_not_implemented,)
     result = verdict(task_id, *objs)
     assert result.fraction == 0.0
     assert "raised NotImplementedError" in result.message
-    with pytest.raises(CheckFailed, match="0% of the points"):
+    with pytest.raises(CheckFailed, match="(?s)^0% of the points: .*raised NotImplementedError") as failed:
         check(task_id, *objs)
-    assert "raised NotImplementedError" in capsys.readouterr().out
+    # Under a notebook cell IPython shows the feedback, not a traceback through the checks.
+    assert failed.value._render_traceback_()[0].startswith("CheckFailed: 0% of the points")
 
 
 def sol(assignment, name):

@@ -1,0 +1,210 @@
+"""The assignments as nbgrader sees them.
+
+One temporary course copy per test session: ``nbgrader generate_assignment``
+once for all seven assignments, ``nbgrader validate`` once on the seven
+instructor versions and ``nbgrader validate --invert`` once on the seven
+student versions (each notebook costs about 2 s).  Then a few student
+notebooks with mistakes in them are executed and scored by nbgrader's own
+rule (``nbgrader.utils.determine_grade``), and their feedback is read.
+"""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbgrader.utils import determine_grade
+
+from .notebooks import ASSIGNMENTS, ROOT, cells, nbgrader, source
+
+BIN = Path(sys.executable).parent
+
+
+def run(args, cwd, timeout=600):
+    # nbgrader runs alembic from PATH, so the environment's bin must be on it; unbuffered,
+    # so that its report (stdout) and its log (stderr) stay in order in one stream.
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+           "PYTHONUNBUFFERED": "1"}
+    return subprocess.run(args, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def course(tmp_path_factory):
+    """A copy of the course with the student versions generated into release/."""
+    root = tmp_path_factory.mktemp("course")
+    shutil.copy(ROOT / "nbgrader_config.py", root)
+    shutil.copytree(ROOT / "exercises", root / "exercises")
+    result = run([BIN / "nbgrader", "generate_assignment", "*",
+                  f"--CourseDirectory.db_url=sqlite:///{root / 'gradebook.db'}"], root)
+    assert result.returncode == 0, result.stdout
+    return root
+
+
+def release(course, assignment):
+    return course / "release" / assignment / f"{assignment}.ipynb"
+
+
+def validate(course, paths, *flags):
+    """``nbgrader validate`` on several notebooks in one process: its report, cut per notebook."""
+    result = run([BIN / "nbgrader", "validate", *flags, *map(str, paths)], course)
+    output = result.stdout
+    chunks = re.split(r"\[ValidateApp \| INFO\] Validating '([^']+)'", output)
+    return {Path(chunks[i]).stem: chunks[i + 1] for i in range(1, len(chunks), 2)}
+
+
+def test_the_instructor_versions_pass_every_test(course):
+    reports = validate(course, [course / "exercises" / a / f"{a}.ipynb" for a in ASSIGNMENTS])
+    assert sorted(reports) == ASSIGNMENTS
+    for assignment, report in reports.items():
+        assert "Success! Your notebook passes all the tests." in report, (assignment, report[-3000:])
+
+
+def test_the_student_versions_fail_every_graded_test(course):
+    reports = validate(course, [release(course, a) for a in ASSIGNMENTS], "--invert")
+    assert sorted(reports) == ASSIGNMENTS
+    for assignment, report in reports.items():
+        assert "Success! The notebook does not pass any tests." in report, (assignment, report[-3000:])
+
+
+@pytest.mark.parametrize("assignment", ASSIGNMENTS)
+def test_the_student_versions_hold_no_solution_and_no_hidden_test(course, assignment):
+    text = release(course, assignment).read_text()
+    for marker in ("BEGIN SOLUTION", "END SOLUTION", "BEGIN HIDDEN TESTS", '.hidden"'):
+        assert marker not in text
+    released = json.loads(text)["cells"]
+    for cell in cells(assignment):
+        meta = nbgrader(cell)
+        if meta.get("solution"):
+            # Every line written inside the solution region is gone from the student copy.
+            body = source(cell).split("### BEGIN SOLUTION")[1].split("### END SOLUTION")[0]
+            student = next(source(c) for c in released if nbgrader(c).get("grade_id") == meta["grade_id"])
+            assert "raise NotImplementedError()" in student
+            for line in body.strip().splitlines():
+                if len(line.strip()) > 12:
+                    assert line.strip() not in student, line
+
+
+@pytest.mark.parametrize("assignment", ASSIGNMENTS)
+def test_the_sources_are_clean_and_every_graded_cell_has_points(assignment):
+    points = {"visible": 0, "hidden": 0}
+    ids = set()
+    for cell in cells(assignment):
+        meta = nbgrader(cell)
+        assert meta.get("grade_id") and meta["grade_id"] not in ids
+        ids.add(meta["grade_id"])
+        if cell["cell_type"] == "code":
+            assert cell["outputs"] == [] and cell["execution_count"] is None
+        if meta.get("grade"):
+            assert meta.get("points", 0) > 0 and meta.get("locked")
+            text = source(cell)
+            if "### BEGIN HIDDEN TESTS" in text:
+                # The visible line makes the student's copy of the cell fail until the work is done.
+                assert "check(" in text.split("### BEGIN HIDDEN TESTS")[0]
+                points["hidden"] += meta["points"]
+            else:
+                points["visible"] += meta["points"]
+    assert points["hidden"] > points["visible"]
+
+
+# The student's solution cells, by grade id, for notebooks that make one mistake each.
+MISTAKES = {
+    "ch6_inverse": {"zyx_inverse_solution": '''
+def zyx_inverse(R):
+    beta = np.arctan2(-R[2, 0], np.hypot(R[0, 0], R[1, 0]))
+    return np.arctan(R[1, 0] / R[0, 0]), beta, np.arctan(R[2, 1] / R[2, 2])
+'''},
+    "ch2_axes_points": {"T_z_solution": '''
+def T_z(psi):
+    c, s = np.cos(psi), np.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+'''},
+    "ch7_rodrigues": {"rodrigues_solution": '''
+def rodrigues(axis, theta):
+    return rl.axis_angle_to_matrix(axis, theta, normalize=True)
+'''},
+}
+
+EXECUTE = """
+import sys
+import nbformat
+from nbclient import NotebookClient
+
+for path in sys.argv[1:]:
+    nb = nbformat.read(path, as_version=4)
+    NotebookClient(nb, timeout=60, kernel_name="python3", allow_errors=True).execute()
+    nbformat.write(nb, path)
+"""
+
+
+@pytest.fixture(scope="module")
+def worked(course):
+    """The student versions with the mistakes filled in, executed: ``{assignment: cells}``."""
+    paths = []
+    for assignment, answers in MISTAKES.items():
+        nb = json.loads(release(course, assignment).read_text())
+        for cell in nb["cells"]:
+            if nbgrader(cell).get("grade_id") in answers:
+                cell["source"] = answers[nbgrader(cell)["grade_id"]].strip()
+        path = course / f"student_{assignment}.ipynb"
+        path.write_text(json.dumps(nb))
+        paths.append(path)
+    result = run([sys.executable, "-c", EXECUTE, *map(str, paths)], course)
+    assert result.returncode == 0, result.stdout[-3000:]
+    return {a: {nbgrader(c).get("grade_id"): c for c in json.loads(p.read_text())["cells"]}
+            for a, p in zip(MISTAKES, paths)}
+
+
+def feedback(cell):
+    """What the student reads under a test cell: printed text and the error line."""
+    parts = []
+    for output in cell["outputs"]:
+        if output["output_type"] == "stream":
+            parts.append(output["text"] if isinstance(output["text"], str) else "".join(output["text"]))
+        elif output["output_type"] == "error":
+            parts.append(f"{output['ename']}: {output['evalue']}")
+    return "\n".join(parts)
+
+
+def grade(cell):
+    """The points nbgrader gives the cell (``determine_grade``: an error or stderr output scores 0)."""
+    return determine_grade(nbformat.from_dict(cell))[0]
+
+
+@pytest.mark.parametrize("assignment, cell_id, expected", [
+    ("ch6_inverse", "zyx_inverse_examples", ["25% of the points", "off by exactly 180°", "atan2(y, x)",
+                                             "R_Z(150°) R_Y(-30°) R_X(-120°)"]),
+    ("ch6_inverse", "zyx_inverse_hidden", ["25% of the points", "off by exactly 180°"]),
+    ("ch6_inverse", "gimbal_lock_examples", ["gimbal lock, β = +90° (1 of 1)", "choose α = 0"]),
+    ("ch2_axes_points", "T_z_examples", ["50% of the points", "transpose of the expected one",
+                                         "Active and passive are mixed up"]),
+    ("ch7_rodrigues", "rodrigues_examples", ["0% of the points", "calls rotlib.axis_angle_to_matrix"]),
+    ("ch7_rodrigues", "axis_angle_examples", ["raised NotImplementedError"]),
+])
+def test_a_notebook_with_a_mistake_gets_its_feedback(worked, assignment, cell_id, expected):
+    cell = worked[assignment][cell_id]
+    text = feedback(cell)
+    for phrase in expected:
+        assert phrase in text, (phrase, text)
+    assert grade(cell) == 0  # nbgrader's own rule in the notebook: a failed check raises
+
+
+def test_feedback_cells_write_nothing_to_stderr(worked):
+    # The atan inverse divides 0 by 0 at the lock; its warnings must not reach stderr,
+    # where nbgrader would score the cell 0 even after the mistake is fixed.
+    for cell_map in worked.values():
+        for cell in cell_map.values():
+            for output in cell.get("outputs", []):
+                assert not (output["output_type"] == "stream" and output["name"] == "stderr"), output
+
+
+def test_cells_without_the_mistake_still_pass(worked):
+    # In ch2 only T_z is wrong; in_rotated_axes is unanswered: each cell is judged on its own.
+    ch2 = worked["ch2_axes_points"]
+    assert "raised NotImplementedError" in feedback(ch2["in_rotated_axes_examples"])
+    assert grade(ch2["T_z_examples"]) == 0
