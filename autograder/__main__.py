@@ -1,0 +1,105 @@
+"""``python -m autograder``: release the assignments, grade a class, export the grades.
+
+Commands::
+
+    release [ASSIGNMENT ...] --out DIR      student versions, DIR/<assignment>/<notebook>.ipynb
+    grade ASSIGNMENT SUBMISSIONS --out DIR [--jobs N] [--timeout S] [--memory MB] [--force]
+    feedback ASSIGNMENT --out DIR           feedback pages again (after manual grading)
+    export --out DIR                        grades.csv again (after manual grading)
+
+See ``autograder/GUIDE.md``.
+"""
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+from .course import DEFAULT_SOURCE, Course, CourseError, release
+from .sandbox import SandboxError
+from .submissions import SubmissionsError
+
+__all__ = ["main"]
+
+
+def _positive(kind):
+    def parse(text):
+        value = kind(text)
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"must be positive; got {text}")
+        return value
+    return parse
+
+
+def _parser():
+    parser = argparse.ArgumentParser(prog="python -m autograder", description=__doc__.split("\n")[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    def course_options(sub):
+        sub.add_argument("--source", type=Path, default=DEFAULT_SOURCE,
+                         help="folder of <assignment>/<notebook>.ipynb sources "
+                              "(default: the course's exercises/)")
+        sub.add_argument("--task-module", action="append", default=[], metavar="MODULE",
+                         help="an importable module that registers extra checks (repeatable)")
+
+    sub = commands.add_parser("release", help="write the student versions of the assignments")
+    sub.add_argument("assignments", nargs="*", metavar="ASSIGNMENT",
+                     help="assignment ids (default: all)")
+    sub.add_argument("--out", type=Path, required=True, help="folder for <assignment>/<notebook>.ipynb")
+    course_options(sub)
+
+    sub = commands.add_parser("grade", help="grade a folder or zip of submissions")
+    sub.add_argument("assignment", metavar="ASSIGNMENT")
+    sub.add_argument("submissions", type=Path, metavar="SUBMISSIONS",
+                     help="<student>/<notebook>.ipynb folders, nbgrader's submitted/, or a zip")
+    sub.add_argument("--out", type=Path, required=True, help="the grading workspace")
+    sub.add_argument("--jobs", type=_positive(int), default=None,
+                     help="notebooks graded at once (default: the number of cores)")
+    sub.add_argument("--timeout", type=_positive(float), default=30.0,
+                     help="wall seconds per cell (default: 30)")
+    sub.add_argument("--memory", type=_positive(int), default=2048, metavar="MB",
+                     help="memory limit per notebook, MiB (default: 2048)")
+    sub.add_argument("--force", action="store_true", help="re-grade students already graded")
+    course_options(sub)
+
+    sub = commands.add_parser("feedback", help="regenerate the feedback pages from the gradebook")
+    sub.add_argument("assignment", metavar="ASSIGNMENT")
+    sub.add_argument("--out", type=Path, required=True, help="the grading workspace")
+
+    sub = commands.add_parser("export", help="rewrite grades.csv from the gradebook")
+    sub.add_argument("--out", type=Path, required=True, help="the grading workspace")
+    return parser
+
+
+def main(argv=None):
+    """Run the command line; returns the exit status."""
+    args = _parser().parse_args(argv)
+    from . import batch
+    try:
+        if args.command == "release":
+            course = Course(args.source, tuple(args.task_module))
+            with tempfile.TemporaryDirectory(prefix="autograder-release-") as workspace:
+                written = release(course, args.assignments, args.out, workspace)
+            for path in written:
+                print(path)
+        elif args.command == "grade":
+            course = Course(args.source, tuple(args.task_module))
+            course.folder(args.assignment)
+            batch.grade(course, args.assignment, args.submissions, args.out, jobs=args.jobs,
+                        timeout=args.timeout, memory_mb=args.memory, force=args.force,
+                        stream=sys.stdout)
+        elif args.command == "feedback":
+            for student in batch.regenerate_feedback(args.assignment, args.out):
+                print(student)
+            batch.export(args.out)
+        else:
+            batch.export(args.out)
+            print(Path(args.out).resolve() / "grades.csv")
+    except (CourseError, SandboxError, SubmissionsError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

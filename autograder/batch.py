@@ -1,0 +1,410 @@
+"""Grading a class: one nbgrader autograde + feedback per student, several students at once.
+
+:func:`grade` prepares the workspace (release and gradebook of the
+assignment, the sandbox's library), finds the submissions, and hands the
+students to ``jobs`` worker processes.  Each worker stages a student's files
+in ``submitted/``, runs nbgrader's ``Autograde`` (with the sandboxed execute
+step) and ``GenerateFeedback``, and returns the status of each notebook.
+The main process writes a record per finished student, the progress bar,
+``grades.csv`` and the summary.  A worker that dies is replaced and its
+student recorded as an error: nothing a notebook does reaches the others.
+"""
+
+import hashlib
+import html
+import logging
+import multiprocessing
+import multiprocessing.connection
+import os
+import shutil
+import sys
+import time
+import traceback
+from collections import deque
+from pathlib import Path
+
+import nbformat
+
+from .course import generate, nbgrader_config, source_digest
+from .findings import take_reports
+from .gradesheet import sheet_rows, summary, write_sheet
+from .lock import gradebook_lock
+from .sandbox import bwrap_path, prepare_library
+from .submissions import collect
+from .workspace import Workspace
+
+__all__ = ["grade", "export", "regenerate_feedback"]
+
+_MAX_NOTEBOOK = 50 * 2**20
+
+
+def _setup_logging(workspace):
+    logger = logging.getLogger("autograder.nbgrader")
+    logger.handlers.clear()
+    handler = logging.FileHandler(workspace.log_file)
+    handler.setFormatter(logging.Formatter("%(asctime)s %(process)d %(levelname)s %(message)s"))
+    logger.addHandler(handler)
+    logger.setLevel(logging.WARNING)
+    logger.propagate = False
+    return logger
+
+
+def _files_digest(paths):
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(str(path).encode() + b"\0")
+        if path is not None and Path(path).is_file():
+            digest.update(Path(path).read_bytes())
+    return digest.hexdigest()
+
+
+def _submission_digest(submission, base):
+    files = [("nb", n, p) for n, p in sorted(submission.notebooks.items())]
+    files += [("extra", rel, p) for p, rel in submission.extras]
+    digest = hashlib.sha256(base.encode())
+    for kind, name, path in files:
+        digest.update(f"{kind}\0{name}\0".encode())
+        if path is not None:
+            digest.update(Path(path).read_bytes())
+    if submission.timestamp is not None:
+        digest.update(submission.timestamp.read_bytes())
+    return digest.hexdigest()
+
+
+def _grade_ids(path):
+    notebook = nbformat.read(path, as_version=4)
+    return {c.metadata["nbgrader"]["grade_id"] for c in notebook.cells
+            if c.get("metadata", {}).get("nbgrader", {}).get("grade_id")}
+
+
+# ---------------------------------------------------------------- in a worker
+
+def _plain_feedback(path, assignment, notebook, text):
+    """A feedback page for a notebook nbgrader could not grade."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>"
+        f"{html.escape(assignment)} / {html.escape(notebook)}</title></head><body>"
+        f"<h1>{html.escape(assignment)}: {html.escape(notebook)}.ipynb</h1>"
+        f"<p>{html.escape(text)}</p><p>Score: 0.</p></body></html>\n")
+
+
+def _stage(submission, assignment, workspace, statuses):
+    """Copy the readable notebooks (and extra files) to ``submitted/<student>/<assignment>/``."""
+    dest = workspace.root / "submitted" / submission.student / assignment
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    staged = []
+    for name, path in submission.notebooks.items():
+        if path is None:
+            statuses[name] = ("missing", [f"no {name}.ipynb in the submission"])
+            continue
+        try:
+            if Path(path).stat().st_size > _MAX_NOTEBOOK:
+                raise ValueError(f"larger than {_MAX_NOTEBOOK >> 20} MiB")
+            notebook = nbformat.read(path, as_version=4)
+            nbformat.validate(notebook)
+        except Exception as exc:  # any unreadable file is this student's error only
+            statuses[name] = ("error", [f"{Path(path).name} is not a readable notebook: "
+                                        f"{type(exc).__name__}: {str(exc)[:200]}"])
+            continue
+        nbformat.write(notebook, dest / f"{name}.ipynb")
+        staged.append(name)
+    for path, rel in submission.extras:
+        target = (dest / rel).resolve()
+        if dest.resolve() in target.parents:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path, target)
+    if submission.timestamp is not None:
+        shutil.copyfile(submission.timestamp, dest / "timestamp.txt")
+    return staged
+
+
+def _zero(workspace, assignment, student, notebooks):
+    """Record 0 points for notebooks nbgrader did not grade (as nbgrader does for missing ones)."""
+    from nbgrader.api import Gradebook
+    with Gradebook(workspace.db_url) as gb:
+        gb.update_or_create_student(student)
+        try:
+            gb.find_submission(assignment, student)
+        except Exception:
+            gb.add_submission(assignment, student)
+        for name in notebooks:
+            for grade in gb.find_submission_notebook(name, assignment, student).grades:
+                grade.auto_score = 0
+                grade.needs_manual_grade = False
+        gb.db.commit()
+
+
+def _status(report):
+    if report.grader_errors:
+        return "error"
+    if report.findings:
+        return "flagged"
+    if report.timed_out:
+        return "timeout"
+    if report.crashed:
+        return "crashed"
+    return "graded"
+
+
+def _nbgrader_run(converter_class, workspace, config, assignment, student):
+    from nbgrader.coursedir import CourseDirectory
+    coursedir = CourseDirectory(config=config)
+    coursedir.assignment_id, coursedir.student_id = assignment, student
+    converter = converter_class(coursedir=coursedir, config=config)
+    converter.log = logging.getLogger("autograder.nbgrader")
+    converter.force = True
+    if hasattr(converter, "create_student"):
+        converter.create_student = True
+    converter.start()
+
+
+def grade_student(submission, assignment, workspace, config):
+    """Grade one student's submission (in a worker); returns the record to store."""
+    from nbgrader.converters import Autograde, GenerateFeedback
+
+    lock = gradebook_lock(workspace.lock_file)
+    statuses = {}
+    staged = _stage(submission, assignment, workspace, statuses)
+    take_reports(submission.student)
+    if staged:
+        try:
+            with lock.held():
+                _nbgrader_run(Autograde, workspace, config, assignment, submission.student)
+        except Exception as exc:  # nbgrader refused this notebook: an error row, not a crash
+            for name in staged:
+                statuses[name] = ("error", [f"nbgrader could not autograde it: "
+                                            f"{type(exc).__name__}: {str(exc)[:300]}"])
+        reports = take_reports(submission.student)
+        graded = [n for n in staged if n not in statuses]
+        for name in graded:
+            report = reports.get(name)
+            if report is None:
+                statuses[name] = ("error", ["nbgrader produced no result for it"])
+                continue
+            statuses[name] = (_status(report), report.grader_errors + report.findings
+                              + report.problems)
+        if graded:
+            try:
+                _nbgrader_run(GenerateFeedback, workspace, config, assignment, submission.student)
+            except Exception as exc:
+                for name in graded:
+                    statuses[name][1].append(f"no feedback page: {type(exc).__name__}: {exc}")
+    ungraded = [n for n, (status, _) in statuses.items() if status in ("missing", "error")
+                and not (workspace.root / "autograded" / submission.student / assignment
+                         / f"{n}.ipynb").exists()]
+    if ungraded:
+        with lock.held():
+            _zero(workspace, assignment, submission.student, ungraded)
+        for name in ungraded:
+            _plain_feedback(workspace.feedback_path(submission.student, assignment, name),
+                            assignment, name, "Your notebook could not be graded: "
+                            + "; ".join(statuses[name][1]))
+    return {"student": submission.student, "assignment": assignment, "origin": submission.origin,
+            "notebooks": {name: {"status": status, "detail": submission.notes + detail}
+                          for name, (status, detail) in sorted(statuses.items())}}
+
+
+def _worker(connection, assignment, root, config):
+    workspace = Workspace(root)
+    _setup_logging(workspace)
+    # nbgrader 0.9.6 with SQLAlchemy 2 warns on every new submission; the log keeps them.
+    logging.captureWarnings(True)
+    logging.getLogger("py.warnings").addHandler(logging.getLogger("autograder.nbgrader").handlers[0])
+    logging.getLogger("py.warnings").propagate = False
+    while True:
+        try:
+            job = connection.recv()
+        except EOFError:
+            return
+        if job is None:
+            return
+        try:
+            record = grade_student(job, assignment, workspace, config)
+        except Exception:  # a grader bug: this student is an error row, the batch goes on
+            record = {"student": job.student, "assignment": assignment, "origin": job.origin,
+                      "notebooks": {name: {"status": "error", "detail": [
+                          "the grader failed: " + traceback.format_exc(limit=3)[-600:]]}
+                          for name in job.notebooks}}
+        connection.send(record)
+
+
+class _Progress:
+    """A one-line progress bar on a terminal, a line per tenth otherwise."""
+
+    def __init__(self, total, stream):
+        self.total, self.stream, self.done = total, stream, 0
+        self.started = time.monotonic()
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self._last_tenth = -1
+
+    def step(self):
+        self.done += 1
+        elapsed = time.monotonic() - self.started
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        left = (self.total - self.done) / rate if rate else 0.0
+        filled = int(30 * self.done / self.total)
+        line = (f"[{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total}  "
+                f"{rate:.2f} students/s  ETA {left:.0f} s")
+        if self.tty:
+            self.stream.write("\r" + line + ("\n" if self.done == self.total else ""))
+        elif self.done * 10 // self.total != self._last_tenth:
+            self._last_tenth = self.done * 10 // self.total
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def _run_workers(jobs, submissions, assignment, workspace, config, on_record):
+    """Grade ``submissions`` on ``jobs`` processes; ``on_record(record)`` as each finishes."""
+    context = multiprocessing.get_context("fork")
+    queue = deque(submissions)
+    workers = []
+
+    def spawn():
+        parent, child = context.Pipe()
+        process = context.Process(target=_worker, args=(child, assignment, workspace.root, config),
+                                  daemon=True)
+        process.start()
+        child.close()
+        return {"process": process, "conn": parent, "job": None}
+
+    def feed(worker):
+        if queue:
+            worker["job"] = queue.popleft()
+            worker["conn"].send(worker["job"])
+
+    for _ in range(min(jobs, len(queue))):
+        workers.append(spawn())
+        feed(workers[-1])
+    try:
+        while any(w["job"] is not None for w in workers):
+            busy = [w for w in workers if w["job"] is not None]
+            ready = multiprocessing.connection.wait(
+                [w["conn"] for w in busy] + [w["process"].sentinel for w in busy])
+            for worker in busy:
+                if worker["conn"] in ready or worker["process"].sentinel in ready:
+                    try:
+                        record = worker["conn"].recv()
+                    except (EOFError, OSError):
+                        job = worker["job"]
+                        record = {"student": job.student, "assignment": assignment,
+                                  "origin": job.origin, "notebooks": {
+                                      name: {"status": "error", "detail": [
+                                          "the grader's worker process died while grading it"]}
+                                      for name in job.notebooks}}
+                        worker.update(spawn())
+                    worker["job"] = None
+                    on_record(record)
+                    feed(worker)
+    finally:
+        for worker in workers:
+            try:
+                worker["conn"].send(None)
+            except OSError:
+                pass
+        for worker in workers:
+            worker["process"].join(timeout=10)
+            if worker["process"].is_alive():
+                worker["process"].kill()
+
+
+def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memory_mb=2048,
+          force=False, stream=sys.stderr):
+    """Grade every submission of ``assignment`` in ``submissions`` into the workspace ``out``.
+
+    Parameters
+    ----------
+    course : autograder.course.Course
+    assignment : str
+    submissions : path-like
+        A folder or zip (see :mod:`autograder.submissions`).
+    out : path-like
+        The workspace; created if needed, reused (and resumed) if it exists.
+    jobs : int, optional
+        Worker processes; default: the number of cores.
+    timeout : float
+        Wall seconds per cell.
+    memory_mb : int
+        Memory limit of each notebook's process.
+    force : bool
+        Re-grade students whose record is still current.
+    stream : file
+        Where the progress bar and the summary go.
+
+    Returns
+    -------
+    list of dict
+        The rows of ``grades.csv``.
+    """
+    jobs = jobs or os.cpu_count() or 1
+    if jobs < 1:
+        raise ValueError(f"jobs must be at least 1; got {jobs}")
+    bwrap_path()
+    workspace = Workspace(out).create()
+    _setup_logging(workspace)
+    digest = source_digest(course, assignment)
+    if workspace.source_digest(assignment) != digest or not workspace.release_notebooks(assignment):
+        generate(course, assignment, workspace.root)
+        workspace.save_source_digest(assignment, digest)
+    expected = {p.stem: _grade_ids(p) for p in workspace.release_notebooks(assignment)}
+    found = collect(submissions, assignment, expected, workspace.staging)
+    library = prepare_library(workspace.library, course.task_modules)
+    options = f"{digest}\0{timeout!r}\0{memory_mb!r}\0" + _files_digest(
+        sorted(p for p in library.rglob("*.py")))
+    pending = []
+    for submission in found:
+        key = _submission_digest(submission, options)
+        record = workspace.result(assignment, submission.student)
+        if force or record is None or record.get("digest") != key:
+            pending.append((submission, key))
+    keys = {s.student: key for s, key in pending}
+    config = nbgrader_config(workspace.root, timeout=float(timeout), memory_mb=int(memory_mb),
+                             library=str(library), scratch=str(workspace.scratch),
+                             task_modules=list(course.task_modules),
+                             lock_file=str(workspace.lock_file))
+    started = time.monotonic()
+    reused = len(found) - len(pending)
+    stream.write(f"Grading {assignment}: {len(found)} students in {submissions}"
+                 + (f" ({reused} already graded)" if reused else "") + f", {jobs} jobs\n")
+    progress = _Progress(len(pending), stream) if pending else None
+
+    def on_record(record):
+        record["digest"] = keys[record["student"]]
+        workspace.save_result(assignment, record["student"], record)
+        progress.step()
+
+    _run_workers(jobs, [s for s, _ in pending], assignment, workspace, config, on_record)
+    elapsed = time.monotonic() - started
+    rows = export(workspace.root)
+    stream.write(summary(rows, assignment))
+    if pending:
+        notebooks = sum(len(s.notebooks) for s, _ in pending)
+        stream.write(f"\n  {notebooks} notebooks in {elapsed:.1f} s "
+                     f"({notebooks / elapsed:.2f} notebooks/s, {jobs} jobs)\n")
+    stream.write(f"  grades: {workspace.grades}\n  feedback: {workspace.root / 'feedback'}\n")
+    return rows
+
+
+def export(out):
+    """Rewrite ``grades.csv`` of the workspace ``out`` from its records and gradebook."""
+    workspace = Workspace(out)
+    rows = sheet_rows(workspace)
+    write_sheet(rows, workspace.grades)
+    return rows
+
+
+def regenerate_feedback(assignment, out):
+    """Feedback pages again for every graded student (after manual grading in formgrader)."""
+    from nbgrader.converters import GenerateFeedback
+    workspace = Workspace(out)
+    if not (workspace.root / "gradebook.db").exists():
+        raise FileNotFoundError(f"{workspace.root} is not a grader workspace (no gradebook.db)")
+    config = nbgrader_config(workspace.root)
+    _setup_logging(workspace)
+    students = sorted(p.parent.name for p in
+                      (workspace.root / "autograded").glob(f"*/{assignment}"))
+    for student in students:
+        _nbgrader_run(GenerateFeedback, workspace, config, assignment, student)
+    return students

@@ -1,0 +1,226 @@
+"""nbgrader, configured in one place: the course, its workspace, and releasing.
+
+The grader never reads an ``nbgrader_config.py``: every setting it relies on
+is made here, programmatically, with an absolute ``CourseDirectory.root``.
+A *workspace* is an nbgrader course root that the grader owns (the
+``--out`` folder of ``grade``): ``source/`` (a snapshot of the assignment
+sources), ``release/``, ``submitted/``, ``autograded/``, ``feedback/``,
+``gradebook.db`` and the grader's own ``.autograder/`` state.
+"""
+
+import hashlib
+import importlib
+import logging
+import os
+import shutil
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import nbformat
+from traitlets.config import Config
+
+from .testcells import TestCellError, is_test_cell, parse_test_cell
+
+__all__ = ["Course", "DEFAULT_SOURCE", "nbgrader_config", "generate", "release",
+           "source_digest", "CourseError"]
+
+#: The course's assignments: ``exercises/<id>/<id>.ipynb`` beside this package.
+DEFAULT_SOURCE = Path(__file__).resolve().parent.parent / "exercises"
+_IGNORED = shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__", "*.pyc", ".*")
+
+
+class CourseError(ValueError):
+    """Something wrong with the course's assignments (never with a submission)."""
+
+
+@dataclass(frozen=True)
+class Course:
+    """Where the assignments' nbgrader source notebooks are, and their check modules.
+
+    Attributes
+    ----------
+    source : pathlib.Path
+        A folder of ``<assignment>/<notebook>.ipynb`` (nbgrader's source layout).
+    task_modules : tuple of str
+        Modules to import before grading that register checks outside
+        ``autograder.tasks`` (e.g. a test fixture's).
+    """
+
+    source: Path = DEFAULT_SOURCE
+    task_modules: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "source", Path(self.source).resolve())
+        if not self.source.is_dir():
+            raise CourseError(f"source folder {str(self.source)!r} does not exist")
+        for name in self.task_modules:
+            importlib.import_module(name)
+
+    def assignments(self):
+        """The assignment ids: sub-folders of ``source`` that hold a notebook."""
+        return sorted(p.name for p in self.source.iterdir()
+                      if p.is_dir() and not p.name.startswith(".") and any(p.glob("*.ipynb")))
+
+    def folder(self, assignment):
+        """The source folder of ``assignment`` (:class:`CourseError` if unknown)."""
+        if assignment not in self.assignments():
+            known = ", ".join(self.assignments()) or "none"
+            raise CourseError(f"no assignment {assignment!r} in {self.source} (known: {known})")
+        return self.source / assignment
+
+    def validate(self, assignment):
+        """Parse every test cell of ``assignment``: each must be gradable outside the kernel."""
+        for path in sorted(self.folder(assignment).glob("*.ipynb")):
+            notebook = nbformat.read(path, as_version=4)
+            for cell in notebook.cells:
+                meta = cell.get("metadata", {}).get("nbgrader", {})
+                if meta.get("task") and not meta.get("locked"):
+                    raise CourseError(f"{path.name}: task cell {meta.get('grade_id')!r} must be "
+                                      "read-only (nbgrader cannot autograde an editable task cell)")
+                if is_test_cell(cell):
+                    grade_id = cell.metadata["nbgrader"].get("grade_id", "?")
+                    try:
+                        parse_test_cell(cell.source, f"{path.name}:{grade_id}")
+                    except TestCellError as exc:
+                        raise CourseError(str(exc)) from None
+
+
+def source_digest(course, assignment):
+    """A hash of the assignment's source files (a changed source means re-grading)."""
+    digest = hashlib.sha256()
+    folder = course.folder(assignment)
+    for path in sorted(folder.rglob("*")):
+        if path.is_file() and ".ipynb_checkpoints" not in path.parts:
+            digest.update(str(path.relative_to(folder)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def nbgrader_config(root, **grading):
+    """The nbgrader configuration of the workspace ``root``.
+
+    Parameters
+    ----------
+    root : path-like
+        The workspace (nbgrader course root); made absolute.
+    **grading
+        Traits of :class:`autograder.execute.SandboxExecute` (``timeout``,
+        ``memory_mb``, ``library``, ``scratch``, ``task_modules``, ``lock_file``).
+
+    Returns
+    -------
+    traitlets.config.Config
+    """
+    from nbconvert.preprocessors import ClearMetadataPreprocessor, CSSHTMLHeaderPreprocessor
+    from nbgrader.preprocessors import (AssignLatePenalties, CheckCellMetadata,
+                                        ClearHiddenTests, ClearMarkScheme, ClearOutput,
+                                        DeduplicateIds,
+                                        IgnorePattern, LimitOutput, OverwriteCells,
+                                        OverwriteKernelspec, SaveAutoGrades)
+
+    from .execute import LockedGetGrades, SandboxExecute
+    from .sanitize import TrustCells
+
+    root = Path(root).resolve()
+    c = Config()
+    c.CourseDirectory.root = str(root)
+    c.CourseDirectory.source_directory = "source"
+    c.CourseDirectory.release_directory = "release"
+    c.CourseDirectory.submitted_directory = "submitted"
+    c.CourseDirectory.autograded_directory = "autograded"
+    c.CourseDirectory.feedback_directory = "feedback"
+    c.CourseDirectory.db_url = f"sqlite:///{root / 'gradebook.db'}"
+    # Sanitizing: outputs cleared, then every nbgrader cell put back as released
+    # (TrustCells), then nbgrader's own restoration of read-only cells.
+    c.Autograde.sanitize_preprocessors = [ClearOutput, TrustCells, DeduplicateIds,
+                                          OverwriteKernelspec, OverwriteCells, CheckCellMetadata]
+    # nbgrader's list with Execute replaced by the sandbox + outside judge.
+    c.Autograde.autograde_preprocessors = [SandboxExecute, IgnorePattern,
+                                           ClearMetadataPreprocessor, LimitOutput,
+                                           SaveAutoGrades, AssignLatePenalties, CheckCellMetadata]
+    c.TrustCells.release_directory = str(root / "release")
+    # Feedback never shows hidden tests or mark schemes, and renders no active content.
+    c.GenerateFeedback.preprocessors = [ClearHiddenTests, ClearMarkScheme, LockedGetGrades,
+                                        CSSHTMLHeaderPreprocessor]
+    c.HTMLExporter.sanitize_html = True
+    for key, value in grading.items():
+        setattr(c.SandboxExecute, key, value)
+    if "lock_file" in grading:
+        c.LockedGetGrades.lock_file = grading["lock_file"]
+    return c
+
+
+def _quiet(converter):
+    """Send nbgrader's log to the grader's log file only (see :mod:`autograder.batch`)."""
+    converter.log = logging.getLogger("autograder.nbgrader")
+    return converter
+
+
+def generate(course, assignment, root):
+    """Make ``root`` an nbgrader course holding ``assignment``: source copy, release, gradebook.
+
+    Parameters
+    ----------
+    course : Course
+    assignment : str
+    root : path-like
+        The workspace; ``source/<assignment>`` is replaced by a fresh copy.
+
+    Returns
+    -------
+    pathlib.Path
+        ``root/release/<assignment>``, the student version.
+    """
+    from nbgrader.converters import GenerateAssignment, NbGraderException
+    from nbgrader.coursedir import CourseDirectory
+
+    course.validate(assignment)
+    # A new gradebook asks the `alembic` command (installed beside this Python) for its version.
+    tools = str(Path(sys.executable).parent)
+    if tools not in os.environ.get("PATH", "").split(os.pathsep):
+        os.environ["PATH"] = tools + os.pathsep + os.environ.get("PATH", "")
+    root = Path(root).resolve()
+    target = root / "source" / assignment
+    if target.exists():
+        shutil.rmtree(target)
+    shutil.copytree(course.folder(assignment), target, ignore=_IGNORED)
+    config = nbgrader_config(root)
+    coursedir = CourseDirectory(config=config)
+    coursedir.assignment_id = assignment
+    converter = _quiet(GenerateAssignment(coursedir=coursedir, config=config))
+    converter.force = True
+    converter.create_assignment = True
+    try:
+        converter.start()
+    except NbGraderException as exc:
+        raise CourseError(f"nbgrader could not generate {assignment!r}: {exc}") from None
+    return root / "release" / assignment
+
+
+def release(course, assignments, out, workspace):
+    """Write the student versions of ``assignments`` to ``out/<assignment>/``.
+
+    Parameters
+    ----------
+    course : Course
+    assignments : sequence of str
+        Empty: all of the course's assignments.
+    out : path-like
+    workspace : path-like
+        A scratch nbgrader course root (its gradebook is thrown away).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The released notebooks.
+    """
+    out = Path(out).resolve()
+    written = []
+    for assignment in assignments or course.assignments():
+        released = generate(course, assignment, workspace)
+        target = out / assignment
+        if target.exists():
+            shutil.rmtree(target)
+        shutil.copytree(released, target)
+        written += sorted(target.glob("*.ipynb"))
+    return written

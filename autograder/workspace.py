@@ -1,0 +1,98 @@
+"""The grader's folder (``--out``): an nbgrader course root plus the grader's own records.
+
+Layout, below the workspace root::
+
+    gradebook.db  source/  release/  submitted/  autograded/  feedback/
+    grades.csv                       one row per student and notebook
+    nbgrader_config.py               lets formgrader open this folder
+    .autograder/results/<assignment>/<student>.json   one record per finished student
+    .autograder/library/  scratch/  staging/  gradebook.lock  grader.log
+
+A result record is written atomically when a student is finished, so a run
+that is killed and started again re-grades only the students without one
+(or whose files, assignment or grader changed: the record holds a digest).
+"""
+
+import json
+import os
+from pathlib import Path
+
+__all__ = ["Workspace"]
+
+_FORMGRADER_CONFIG = '''\
+# Written by `python -m autograder grade`.  Start Jupyter from this folder to
+# open its gradebook in nbgrader's formgrader (manual grading, comments).
+# Grade with `python -m autograder grade`, not formgrader's autograde button:
+# that one runs nbgrader's own Execute, in the instructor's kernel.
+c = get_config()  # noqa: F821
+c.CourseDirectory.root = {root!r}
+'''
+
+
+class Workspace:
+    """Paths and records of one grader workspace."""
+
+    def __init__(self, root):
+        self.root = Path(root).resolve()
+        self.state = self.root / ".autograder"
+        self.library = self.state / "library"
+        self.scratch = self.state / "scratch"
+        self.staging = self.state / "staging"
+        self.lock_file = self.state / "gradebook.lock"
+        self.log_file = self.state / "grader.log"
+        self.grades = self.root / "grades.csv"
+
+    def create(self):
+        """Make the folders (idempotent) and the formgrader config."""
+        for folder in (self.state / "results", self.state / "sources", self.scratch, self.staging):
+            folder.mkdir(parents=True, exist_ok=True)
+        config = self.root / "nbgrader_config.py"
+        if not config.exists():
+            config.write_text(_FORMGRADER_CONFIG.format(root=str(self.root)))
+        return self
+
+    @property
+    def db_url(self):
+        return f"sqlite:///{self.root / 'gradebook.db'}"
+
+    def release_notebooks(self, assignment):
+        return sorted((self.root / "release" / assignment).glob("*.ipynb"))
+
+    def feedback_path(self, student, assignment, notebook):
+        return self.root / "feedback" / student / assignment / f"{notebook}.html"
+
+    def _write(self, path, data):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        temporary = path.with_suffix(path.suffix + ".tmp")
+        temporary.write_text(json.dumps(data, indent=1, sort_keys=True))
+        os.replace(temporary, path)
+
+    def _read(self, path):
+        try:
+            return json.loads(path.read_text())
+        except (OSError, ValueError):
+            return None
+
+    def source_digest(self, assignment):
+        record = self._read(self.state / "sources" / f"{assignment}.json")
+        return record.get("digest") if isinstance(record, dict) else None
+
+    def save_source_digest(self, assignment, digest):
+        self._write(self.state / "sources" / f"{assignment}.json", {"digest": digest})
+
+    def result(self, assignment, student):
+        """The finished record of ``student`` (``None`` if there is none)."""
+        record = self._read(self.state / "results" / assignment / f"{student}.json")
+        return record if isinstance(record, dict) else None
+
+    def save_result(self, assignment, student, record):
+        self._write(self.state / "results" / assignment / f"{student}.json", record)
+
+    def results(self):
+        """Every finished record of the workspace, sorted by assignment and student."""
+        records = []
+        for path in sorted((self.state / "results").glob("*/*.json")):
+            record = self._read(path)
+            if isinstance(record, dict):
+                records.append(record)
+        return records
