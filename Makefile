@@ -9,14 +9,15 @@ VENDOR := book/_vendor/.complete
 PORT   ?= 8000
 JOBS   ?= 2
 
-.PHONY: help venv vendor jb-version site serve test test-fast chromium bench lab clean
+.PHONY: help venv vendor jb-version site serve test test-fast chromium bench lab lab-source clean
 
 help:
 	@echo "make site       build the course site into _build/html (warnings are errors)"
 	@echo "make serve      build, then serve it on http://127.0.0.1:$(PORT)"
 	@echo "make test       run every test (library, notebooks, book build, browser)"
 	@echo "make bench      rotlib vs scipy benchmark"
-	@echo "make lab        open the exercises in JupyterLab (student view)"
+	@echo "make lab        the student versions of the exercises, in JupyterLab (student/)"
+	@echo "make lab-source the exercises' source notebooks, with solutions, in JupyterLab"
 	@echo "make clean      remove the built site and generated folders"
 
 # The virtual environment, with rotlib (editable) and the pinned book,
@@ -66,8 +67,28 @@ test-fast: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_rotlib.py
 
+# The student versions of the assignments (no solutions, no hidden tests) in
+# student/, opened in JupyterLab.  An assignment already in student/ is never
+# generated again: that folder holds the student's own work.  nbgrader's
+# gradebook for this step is a throw-away file.
+STUDENT     ?= student
+ASSIGNMENTS := $(notdir $(wildcard exercises/ch*))
+LAB_ARGS    ?=
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab exercises
+	@mkdir -p $(STUDENT); db=$$(mktemp -d); \
+	for a in $(ASSIGNMENTS); do \
+	  if [ -e $(STUDENT)/$$a ]; then echo "keeping your work in $(STUDENT)/$$a"; continue; fi; \
+	  PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/nbgrader generate_assignment $$a --log-level=WARN \
+	    --CourseDirectory.release_directory=$(STUDENT) \
+	    --CourseDirectory.db_url=sqlite:///$$db/gradebook.db || { rm -rf $$db; exit 1; }; \
+	  echo "new: $(STUDENT)/$$a/$$a.ipynb"; \
+	done; rm -rf $$db
+	$(BIN)/jupyter lab $(LAB_ARGS) $$([ "$$(id -u)" = 0 ] && echo --allow-root) $(STUDENT)
+
+# The instructor's view: the source notebooks, with solutions and hidden tests.
+lab-source: $(STAMP)
+	$(BIN)/jupyter lab $(LAB_ARGS) $$([ "$$(id -u)" = 0 ] && echo --allow-root) exercises
 
 clean:
 	rm -rf _build book/_vendor

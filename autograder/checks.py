@@ -43,13 +43,14 @@ fractions, as in a notebook, where the first check that fails raises.
 import hashlib
 import importlib
 import math
+import textwrap
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
 __all__ = ["Verdict", "Task", "CheckFailed", "register", "get_task", "seed_for",
-           "make_cases", "run_probe", "check", "set_recorder", "to_data"]
+           "make_cases", "run_probe", "check", "set_recorder", "to_data", "describe_error"]
 
 
 @dataclass(frozen=True)
@@ -157,13 +158,18 @@ def to_data(value):
     return data
 
 
+def describe_error(exc):
+    """An exception as the answer data says it: ``"ValueError: why"`` (500 characters at most)."""
+    text = str(exc)
+    return (f"{type(exc).__name__}: {text}" if text else type(exc).__name__)[:500]
+
+
 def run_probe(task, objects, cases):
     """Run the task's probe; an exception in it becomes one error answer per case."""
     try:
         answers = task.probe(tuple(objects), cases)
     except Exception as exc:  # the student's code may raise anything
-        message = f"{type(exc).__name__}: {exc}"[:500]
-        answers = [{"error": message} for _ in cases]
+        answers = [{"error": describe_error(exc)} for _ in cases]
     return answers
 
 
@@ -175,6 +181,14 @@ def set_recorder(recorder):
     """
     global _recorder
     _recorder = recorder
+
+
+def _wrap(text, width=92):
+    """``text`` for a notebook: each line wrapped to ``width``, continuations indented under it."""
+    return "\n".join(
+        textwrap.fill(line, width, subsequent_indent=" " * (len(line) - len(line.lstrip()) + 2),
+                      break_long_words=False, break_on_hyphens=False)
+        for line in text.splitlines())
 
 
 def check(task_id, *objects, seed=None):
@@ -202,6 +216,6 @@ def check(task_id, *objects, seed=None):
     cases = make_cases(task, seed_for(task_id) if seed is None else seed)
     verdict = task.judge(cases, run_probe(task, objects, cases))
     if verdict.fraction < 1.0:
-        raise CheckFailed(f"{verdict.fraction:.0%} of the points: {verdict.message}")
-    print(verdict.message)
+        raise CheckFailed(f"{verdict.fraction:.0%} of the points.\n{_wrap(verdict.message)}")
+    print(_wrap(verdict.message))
     return None

@@ -416,7 +416,8 @@ def _score(outcome):
 
 
 def _cases_of(counter, totals):
-    return ", ".join(f"{label} ({n} of {totals[label]})" for label, n in counter.items())
+    return "; ".join(f"{label} ({n} of {totals[label]})" for label, n in counter.items())
+
 
 
 def summarise(what, outcomes, show=True, share=True):
@@ -445,8 +446,8 @@ def summarise(what, outcomes, show=True, share=True):
     example = f"\n  First wrong case: {example}" if example else ""
     for mistake in _CATALOGUE:
         if mistake.score > 0 and all(mistake.key in o.mistakes for o in wrong):
-            return Verdict(mistake.score, f"{what}: {mistake.message}\n  Wrong in: {where}. "
-                           f"This slip earns {mistake.score:.0%} of the points.{example}")
+            return Verdict(mistake.score, f"{what}: {mistake.message}\n  Wrong in: {where}.\n"
+                                          f"  This slip earns {mistake.score:.0%} of the points.{example}")
     fraction = sum(_score(o) for o in outcomes) / n if share else 0.0
     seen = []
     for o in wrong:
@@ -459,5 +460,5 @@ def summarise(what, outcomes, show=True, share=True):
     found = "\n".join(f"  - {text}" for text in seen[:3])
     right = n - len(wrong)
     rule = "" if share else " (an answer a guess could give earns points only when every case is right)"
-    return Verdict(round(fraction, 6), f"{what}: right in {right} of {n} cases; wrong in: {where}."
-                   f"\n{found}{example}\n  Score: {fraction:.0%} of the points{rule}.")
+    return Verdict(round(fraction, 6), f"{what}: right in {right} of {n} cases.\n  Wrong in: {where}."
+                                       f"\n{found}{example}\n  Score: {fraction:.0%} of the points{rule}.")

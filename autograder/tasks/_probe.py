@@ -17,7 +17,7 @@ import numpy as np
 
 import rotlib
 
-from ..checks import to_data
+from ..checks import describe_error, to_data
 
 __all__ = ["ForbiddenCall", "tripwires", "call_each", "decode"]
 
@@ -121,7 +121,7 @@ def call_each(function, cases, forbidden=(), functions=()):
             try:
                 answer = to_data(function(*[decode(a) for a in case["args"]]))
             except Exception as exc:  # the student's code may raise anything
-                answer = {"error": f"{type(exc).__name__}: {exc}"[:500]}
+                answer = {"error": describe_error(exc)}
             if len(calls) > before:
                 answer = {"forbidden": calls[before]}
             answers.append(answer)

@@ -63,7 +63,7 @@ def test_the_unanswered_stub_earns_nothing_and_says_why(task_id):
     result = verdict(task_id, *objs)
     assert result.fraction == 0.0
     assert "raised NotImplementedError" in result.message
-    with pytest.raises(CheckFailed, match="(?s)^0% of the points: .*raised NotImplementedError") as failed:
+    with pytest.raises(CheckFailed, match="(?s)^0% of the points.*raised NotImplementedError") as failed:
         check(task_id, *objs)
     # Under a notebook cell IPython shows the feedback, not a traceback through the checks.
     assert failed.value._render_traceback_()[0].startswith("CheckFailed: 0% of the points")

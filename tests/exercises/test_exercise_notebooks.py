@@ -25,6 +25,11 @@ from .notebooks import ASSIGNMENTS, ROOT, cells, nbgrader, source
 BIN = Path(sys.executable).parent
 
 
+def flat(text):
+    """Text with its line breaks and runs of spaces made single spaces (check wraps its feedback)."""
+    return " ".join(text.split())
+
+
 def run(args, cwd, timeout=600):
     # nbgrader runs alembic from PATH, so the environment's bin must be on it; unbuffered,
     # so that its report (stdout) and its log (stderr) stay in order in one stream.
@@ -190,7 +195,7 @@ def test_a_notebook_with_a_mistake_gets_its_feedback(worked, assignment, cell_id
     cell = worked[assignment][cell_id]
     text = feedback(cell)
     for phrase in expected:
-        assert phrase in text, (phrase, text)
+        assert phrase in flat(text), (phrase, text)
     assert grade(cell) == 0  # nbgrader's own rule in the notebook: a failed check raises
 
 
