@@ -71,6 +71,7 @@ sphinx:
     html_context:
       default_mode: auto
     html_static_path: [book/_vendor]
+    bibtex_default_style: plain
     mathjax_path: mathjax/tex-mml-chtml.js
     nb_ipywidgets_js:
       require.js: {}

@@ -49,13 +49,15 @@ def axes_3d(fig, position=111, title=None, limit=1.2, view=(22, 35)):
                          projection="3d")
     ax.set(xlim=(-limit, limit), ylim=(-limit, limit), zlim=(-limit, limit),
            xlabel="x", ylabel="y", zlabel="z")
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=1.25)  # mplot3d leaves wide margins by default
     ax.view_init(*view)
-    for pane in (ax.xaxis.pane, ax.yaxis.pane, ax.zaxis.pane):
-        pane.set_alpha(0.0)
-    ax.tick_params(labelsize=7)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.pane.set_alpha(0.0)
+        axis.set_ticks([-1.0, 0.0, 1.0])
+        axis.set_ticklabels([])  # the grid shows the scale; the labels only crowd small panels
+        axis.labelpad = -10
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title, fontsize=12)
     return ax
 
 
@@ -84,7 +86,7 @@ def draw_frame(ax, R, name, origin=(0.0, 0.0, 0.0), length=1.0, reference=False)
         ax.plot(*np.stack([o, tip]).T, color=colour, **style)
         ax.scatter(*tip, color=colour, s=8 if reference else 14, depthshade=False)
         ax.text(*(o + 1.12 * length * R[:, column]), f"${letter}_{{{name}}}$",
-                color="0.35" if reference else colour, fontsize=9 if reference else 11,
+                color="0.35" if reference else colour, fontsize=11 if reference else 14,
                 ha="center", va="center")
 
 
@@ -103,7 +105,7 @@ def draw_vector(ax, v, label, origin=(0.0, 0.0, 0.0), colour=POINT_COLOUR):
     o = np.asarray(origin, dtype=float)
     v = np.asarray(v, dtype=float)
     ax.quiver(*o, *v, color=colour, linewidth=2.0, arrow_length_ratio=0.12)
-    ax.text(*(o + 1.08 * v), label, color=colour, fontsize=11)
+    ax.text(*(o + 1.08 * v), label, color=colour, fontsize=13)
 
 
 def draw_arc(ax, axis, start, angle, radius=0.45, colour="0.25", label=None):
@@ -137,16 +139,16 @@ def draw_arc(ax, axis, start, angle, radius=0.45, colour="0.25", label=None):
         ax.text(*(1.15 * points[ts.size // 2]), label, color=colour, fontsize=10)
 
 
-def axes_2d(ax, limit=4.0, title=None):
-    """Prepare a 2-D axes: equal scales, a light grid, the given half-width.
+def axes_2d(ax, xlim=(-4.0, 4.0), ylim=(-4.0, 4.0), title=None):
+    """Prepare a 2-D axes: equal scales, a light grid, the given ranges.
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
-    limit : float, optional
+    xlim, ylim : tuple of float, optional
     title : str, optional
     """
-    ax.set(xlim=(-limit, limit), ylim=(-limit, limit), aspect="equal")
+    ax.set(xlim=xlim, ylim=ylim, aspect="equal")
     ax.grid(True, linewidth=0.4, alpha=0.5)
     ax.axhline(0, color="0.8", linewidth=0.6)
     ax.axvline(0, color="0.8", linewidth=0.6)
