@@ -25,7 +25,7 @@ from ..checks import Task, Verdict, register, to_data
 from ..diagnose import judge_array, judge_value, summarise
 from ._probe import call_each
 
-__all__ = ["define", "case", "shown", "judge_plain", "judge_matrix", "angle_slips", "probe_value",
+__all__ = ["define", "variants", "case", "shown", "judge_plain", "judge_matrix", "angle_slips", "probe_value",
            "random_rotation", "random_unit", "as_data"]
 
 
@@ -86,6 +86,13 @@ def _judge(title, judge_case, show, share):
             return Verdict(0.0, f"{title}: the check could not judge these answers "
                                 f"({type(exc).__name__}); please tell the course staff.")
     return judge
+
+
+def variants(cases, examples, hidden, **options):
+    """The usual two variants: ``cases(rng, n, **options)`` with ``examples`` random
+    inputs for the visible test and ``hidden`` for the hidden one."""
+    return {"examples": lambda rng: cases(rng, examples, **options),
+            "hidden": lambda rng: cases(rng, hidden, **options)}
 
 
 def define(assignment, exercise, *, title, judge_case, variants, forbidden=(), probe=None,

@@ -11,8 +11,17 @@ import numpy as np
 import rotlib
 
 from ..diagnose import judge_array
-from ._task import (angle_slips, case, define, judge_matrix, judge_plain, probe_value,
-                    random_rotation, shown)
+from ._task import (
+    angle_slips,
+    case,
+    define,
+    judge_matrix,
+    judge_plain,
+    probe_value,
+    random_rotation,
+    shown,
+    variants,
+)
 
 ASSIGNMENT = "ch1_so3"
 _MIRROR = np.diag([1.0, 1.0, -1.0])
@@ -62,8 +71,7 @@ def _judge_membership(case_, answer, show):
 
 define(ASSIGNMENT, "is_rotation", title="is_rotation(M, atol)", judge_case=_judge_membership,
        forbidden=_SOLVED, share=False,
-       variants={"examples": lambda rng: _membership_cases(rng, 0),
-                 "hidden": lambda rng: _membership_cases(rng, 4)})
+       variants=variants(_membership_cases, 0, 4))
 
 
 def _kind(M):
@@ -100,8 +108,7 @@ def _judge_classify(case_, answer, show):
 
 define(ASSIGNMENT, "classify", title="classify(M)", judge_case=_judge_classify, forbidden=_SOLVED,
        share=False,
-       variants={"examples": lambda rng: _classify_cases(rng, 0),
-                 "hidden": lambda rng: _classify_cases(rng, 3)})
+       variants=variants(_classify_cases, 0, 3))
 
 
 def _so2_cases(rng, random_count):
@@ -113,7 +120,7 @@ def _so2_cases(rng, random_count):
 
 def _judge_so2(case_, answer, show):
     theta = case_["args"][0]
-    build = lambda a: rotlib.rot_2d(a[0])  # noqa: E731
+    build = lambda a: rotlib.rot_2d(a[0])
     return judge_matrix(case_, answer, show, build([theta]),
                         {"transposed": build([theta]).T, **angle_slips(build, [theta])},
                         rotation=False)
@@ -121,8 +128,7 @@ def _judge_so2(case_, answer, show):
 
 define(ASSIGNMENT, "so2", title="so2(theta)", judge_case=_judge_so2,
        forbidden=("rot_2d", "rot_z", "axis_angle_to_matrix"),
-       variants={"examples": lambda rng: _so2_cases(rng, 0),
-                 "hidden": lambda rng: _so2_cases(rng, 6)})
+       variants=variants(_so2_cases, 0, 6))
 
 
 _COUNTS_HINT = ("a 3x3 matrix has 9 entries; R^T R = I is symmetric, so it is 6 equations "

@@ -11,7 +11,7 @@ import numpy as np
 
 import rotlib
 
-from ._task import angle_slips, case, define, judge_matrix
+from ._task import angle_slips, case, define, judge_matrix, variants
 
 ASSIGNMENT = "ch2_axes_points"
 
@@ -37,15 +37,14 @@ def _tz_cases(rng, random_count):
 
 def _judge_tz(case_, answer, show):
     psi = case_["args"][0]
-    build = lambda a: rotlib.passive_z(a[0])  # noqa: E731
+    build = lambda a: rotlib.passive_z(a[0])
     expected = build([psi])
     return judge_matrix(case_, answer, show, expected,
                         {"transposed": expected.T, **angle_slips(build, [psi])})
 
 
 define(ASSIGNMENT, "T_z", title="T_z(psi)", judge_case=_judge_tz, forbidden=_SOLVED,
-       variants={"examples": lambda rng: _tz_cases(rng, 0),
-                 "hidden": lambda rng: _tz_cases(rng, 6)})
+       variants=variants(_tz_cases, 0, 6))
 
 
 def _point_cases(rng, random_count):
@@ -70,13 +69,11 @@ def _point_judge(active):
 
 define(ASSIGNMENT, "in_rotated_axes", title="in_rotated_axes(p_A, psi), the point in axes B",
        judge_case=_point_judge(active=False), forbidden=_SOLVED,
-       variants={"examples": lambda rng: _point_cases(rng, 0),
-                 "hidden": lambda rng: _point_cases(rng, 5)})
+       variants=variants(_point_cases, 0, 5))
 
 define(ASSIGNMENT, "rotate_point", title="rotate_point(p_A, psi), the point rotated",
        judge_case=_point_judge(active=True), forbidden=_SOLVED,
-       variants={"examples": lambda rng: _point_cases(rng, 0),
-                 "hidden": lambda rng: _point_cases(rng, 5)})
+       variants=variants(_point_cases, 0, 5))
 
 
 def _axis_cases(rng, random_count):
@@ -89,7 +86,7 @@ def _axis_cases(rng, random_count):
 
 def _judge_axis(case_, answer, show):
     axis, angle = case_["args"]
-    build = lambda a: _PASSIVE[axis](a[0])  # noqa: E731
+    build = lambda a: _PASSIVE[axis](a[0])
     expected = build([angle])
     return judge_matrix(case_, answer, show, expected,
                         {"transposed": expected.T, **angle_slips(build, [angle])})
@@ -97,5 +94,4 @@ def _judge_axis(case_, answer, show):
 
 define(ASSIGNMENT, "passive", title="passive(axis, angle) for axis 'x', 'y' or 'z'",
        judge_case=_judge_axis, forbidden=_SOLVED,
-       variants={"examples": lambda rng: _axis_cases(rng, 0),
-                 "hidden": lambda rng: _axis_cases(rng, 3)})
+       variants=variants(_axis_cases, 0, 3))

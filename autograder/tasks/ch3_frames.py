@@ -10,7 +10,7 @@ import numpy as np
 
 import rotlib
 
-from ._task import case, define, judge_matrix, probe_value, random_rotation
+from ._task import case, define, judge_matrix, probe_value, random_rotation, variants
 
 ASSIGNMENT = "ch3_frames"
 _R_B = rotlib.rot_z(90, degrees=True)
@@ -38,8 +38,7 @@ def _judge_relative(case_, answer, show):
 
 define(ASSIGNMENT, "relative", title="relative(R_sa, R_sb), the orientation R_ab",
        judge_case=_judge_relative,
-       variants={"examples": lambda rng: _pair_cases(rng, 1),
-                 "hidden": lambda rng: _pair_cases(rng, 6)})
+       variants=variants(_pair_cases, 1, 6))
 
 
 def _vector_cases(rng, random_count):
@@ -58,8 +57,7 @@ def _judge_vector(case_, answer, show):
 
 define(ASSIGNMENT, "in_frame_b", title="in_frame_b(R_ab, p_a), the vector's coordinates in {b}",
        judge_case=_judge_vector,
-       variants={"examples": lambda rng: _vector_cases(rng, 1),
-                 "hidden": lambda rng: _vector_cases(rng, 6)})
+       variants=variants(_vector_cases, 1, 6))
 
 
 def _chain_cases(rng, random_count):
@@ -79,8 +77,7 @@ def _judge_chain(case_, answer, show):
 
 define(ASSIGNMENT, "chain", title="chain(rotations): R_01 R_12 ... = R_0n",
        judge_case=_judge_chain, forbidden=("compose_body", "compose_fixed"),
-       variants={"examples": lambda rng: _chain_cases(rng, 1),
-                 "hidden": lambda rng: _chain_cases(rng, 6)})
+       variants=variants(_chain_cases, 1, 6))
 
 
 def _judge_r_c(case_, answer, show):

@@ -12,7 +12,7 @@ import numpy as np
 
 import rotlib
 
-from ._task import angle_slips, case, define, judge_matrix, probe_value, random_rotation
+from ._task import angle_slips, case, define, judge_matrix, probe_value, random_rotation, variants
 
 ASSIGNMENT = "ch4_fixed_body"
 _COMPOSERS = ("compose_fixed", "compose_body", "euler_to_matrix")
@@ -42,13 +42,11 @@ def _sequence_judge(fixed):
 
 define(ASSIGNMENT, "about_fixed", title="about_fixed(rotations), each about the fixed axes",
        judge_case=_sequence_judge(fixed=True), forbidden=_COMPOSERS,
-       variants={"examples": lambda rng: _sequence_cases(rng, 1),
-                 "hidden": lambda rng: _sequence_cases(rng, 6)})
+       variants=variants(_sequence_cases, 1, 6))
 
 define(ASSIGNMENT, "about_body", title="about_body(rotations), each about the current axes",
        judge_case=_sequence_judge(fixed=False), forbidden=_COMPOSERS,
-       variants={"examples": lambda rng: _sequence_cases(rng, 1),
-                 "hidden": lambda rng: _sequence_cases(rng, 6)})
+       variants=variants(_sequence_cases, 1, 6))
 
 # Figure 3.9's experiment: R = Rot(ẑ, 90°) applied to a frame {b}.
 TURN = rotlib.rot_z(90, degrees=True)
@@ -82,7 +80,7 @@ def _body_xyz(angles):
 
 def _judge_passive(case_, answer, show):
     angles = case_["args"]
-    build = lambda a: _body_xyz(a).T  # noqa: E731
+    build = lambda a: _body_xyz(a).T
     expected = build(angles)
     reversed_ = rotlib.compose_fixed(rotlib.rot_x(angles[0]), rotlib.rot_y(angles[1]),
                                      rotlib.rot_z(angles[2])).T
@@ -93,5 +91,4 @@ def _judge_passive(case_, answer, show):
 
 define(ASSIGNMENT, "passive_body_xyz", title="passive_body_xyz(phi, theta, psi), the matrix [T]",
        judge_case=_judge_passive, forbidden=_COMPOSERS,
-       variants={"examples": lambda rng: _passive_cases(rng, 1),
-                 "hidden": lambda rng: _passive_cases(rng, 6)})
+       variants=variants(_passive_cases, 1, 6))

@@ -13,7 +13,7 @@ import rotlib
 from ..checks import to_data
 from ..diagnose import Outcome
 from ._probe import call_each
-from ._task import angle_slips, case, define, judge_matrix
+from ._task import angle_slips, case, define, judge_matrix, variants
 
 ASSIGNMENT = "ch5_euler"
 _SOLVED = ("euler_to_matrix", "compose_body", "compose_fixed")
@@ -50,13 +50,12 @@ def _judge_zyx(case_, answer, show):
 
 define(ASSIGNMENT, "zyx_euler", title="zyx_euler(alpha, beta, gamma)", judge_case=_judge_zyx,
        forbidden=_SOLVED,
-       variants={"examples": lambda rng: _angle_cases(rng, 1, ("α", "β", "γ")),
-                 "hidden": lambda rng: _angle_cases(rng, 6, ("α", "β", "γ"))})
+       variants=variants(_angle_cases, 1, 6, names=("α", "β", "γ")))
 
 
 def _judge_xyz(case_, answer, show):
     gamma, beta, alpha = case_["args"]
-    build = lambda a: _zyx(a[::-1])  # noqa: E731  (the arguments come as γ, β, α)
+    build = lambda a: _zyx(a[::-1])
     expected = build([gamma, beta, alpha])
     return judge_matrix(case_, answer, show, expected,
                         {"transposed": expected.T,
@@ -67,8 +66,7 @@ def _judge_xyz(case_, answer, show):
 
 define(ASSIGNMENT, "xyz_fixed", title="xyz_fixed(gamma, beta, alpha)", judge_case=_judge_xyz,
        forbidden=_SOLVED,
-       variants={"examples": lambda rng: _angle_cases(rng, 1, ("γ", "β", "α")),
-                 "hidden": lambda rng: _angle_cases(rng, 6, ("γ", "β", "α"))})
+       variants=variants(_angle_cases, 1, 6, names=("γ", "β", "α")))
 
 # The two the assignment has already done (the same convention, either name).
 _DONE = {"ZYX", "xyz"}
@@ -89,7 +87,7 @@ def _judge_choice(case_, answer, show):
         return Outcome(case_["label"], False, ("wrong_shape",),
                        "MY_SEQUENCE must name one of rotlib.EULER_SEQUENCES other than 'ZYX' "
                        "and 'xyz', e.g. 'ZYZ' or 'zxz'")
-    build = lambda a: rotlib.euler_to_matrix(a, sequence)  # noqa: E731
+    build = lambda a: rotlib.euler_to_matrix(a, sequence)
     expected = build(angles)
     return judge_matrix(case_, answer[1], show, expected,
                         {"transposed": expected.T,

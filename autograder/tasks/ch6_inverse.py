@@ -13,7 +13,7 @@ import numpy as np
 import rotlib
 
 from ..diagnose import judge_angles
-from ._task import case, define, judge_plain, random_rotation, shown
+from ._task import case, define, judge_plain, random_rotation, shown, variants
 
 ASSIGNMENT = "ch6_inverse"
 
@@ -116,5 +116,4 @@ def _locked_cases(rng, repeat):
 
 define(ASSIGNMENT, "is_locked", title="is_locked(R, tol)", judge_case=_judge_locked,
        forbidden=("is_gimbal_locked", "matrix_to_euler"), share=False,
-       variants={"examples": lambda rng: _locked_cases(rng, 1),
-                 "hidden": lambda rng: _locked_cases(rng, 3)})
+       variants=variants(_locked_cases, 1, 3))

@@ -16,7 +16,7 @@ import numpy as np
 import rotlib
 
 from ..diagnose import judge_axis_angle
-from ._task import angle_slips, case, define, judge_matrix, random_rotation, random_unit, shown
+from ._task import angle_slips, case, define, judge_matrix, random_rotation, random_unit, shown, variants
 
 ASSIGNMENT = "ch7_rodrigues"
 _SOLVED = ("axis_angle_to_matrix", "rotvec_to_matrix", "quat_to_matrix", "matrix_to_axis_angle",
@@ -49,7 +49,7 @@ def _forward_cases(rng, random_count, unit_only):
 def _judge_rodrigues(case_, answer, show):
     axis, theta = case_["args"]
     unit = np.asarray(axis) / np.linalg.norm(axis)
-    build = lambda a: rotlib.axis_angle_to_matrix(unit, a[0])  # noqa: E731
+    build = lambda a: rotlib.axis_angle_to_matrix(unit, a[0])
     expected = build([theta])
     return judge_matrix(case_, answer, show, expected,
                         {"transposed": expected.T, "unnormalised_axis": _rodrigues_raw(axis, theta),
@@ -58,8 +58,7 @@ def _judge_rodrigues(case_, answer, show):
 
 define(ASSIGNMENT, "rodrigues", title="rodrigues(axis, theta)", judge_case=_judge_rodrigues,
        forbidden=_SOLVED,
-       variants={"examples": lambda rng: _forward_cases(rng, 1, unit_only=False),
-                 "hidden": lambda rng: _forward_cases(rng, 6, unit_only=False)})
+       variants=variants(_forward_cases, 1, 6, unit_only=False))
 
 
 def _inverse_cases(rng, random_count):
@@ -102,8 +101,7 @@ def _judge_inverse(case_, answer, show):
 
 define(ASSIGNMENT, "axis_angle", title="axis_angle(R)", judge_case=_judge_inverse,
        forbidden=_SOLVED,
-       variants={"examples": lambda rng: _inverse_cases(rng, 1),
-                 "hidden": lambda rng: _inverse_cases(rng, 5)})
+       variants=variants(_inverse_cases, 1, 5))
 
 
 def _five(axis, theta, first):
@@ -117,7 +115,7 @@ def _five(axis, theta, first):
 
 def _judge_five(case_, answer, show):
     axis, theta = case_["args"]
-    build = lambda a: rotlib.axis_angle_to_matrix(axis, a[0])  # noqa: E731
+    build = lambda a: rotlib.axis_angle_to_matrix(axis, a[0])
     expected = build([theta])
     return judge_matrix(case_, answer, show, expected,
                         {"notes_typo": _five(axis, theta, rotlib.rot_y),
@@ -126,5 +124,4 @@ def _judge_five(case_, answer, show):
 
 define(ASSIGNMENT, "five_rotations", title="five_rotations(axis, theta)", judge_case=_judge_five,
        forbidden=_SOLVED,
-       variants={"examples": lambda rng: _forward_cases(rng, 1, unit_only=True),
-                 "hidden": lambda rng: _forward_cases(rng, 6, unit_only=True)})
+       variants=variants(_forward_cases, 1, 6, unit_only=True))

@@ -9,6 +9,7 @@ import pytest
 import rotlib
 from autograder.checks import CheckFailed, check, get_task, make_cases, run_probe, seed_for
 from autograder.diagnose import MISTAKES
+from autograder.tasks._probe import ForbiddenCall, tripwires
 
 from .notebooks import ASSIGNMENTS, check_calls, objects, solutions
 
@@ -54,7 +55,7 @@ def raise_not_implemented(*args):
     raise NotImplementedError()
 
 
-FUNCTION_TASKS = [t for t in TASK_IDS if callable(reference(t)[-1]) and not isinstance(reference(t)[-1], type)]
+FUNCTION_TASKS = [t for t in TASK_IDS if callable(reference(t)[-1])]
 
 
 @pytest.mark.parametrize("task_id", FUNCTION_TASKS)
@@ -94,6 +95,11 @@ def five_as_printed(axis, theta):
     alpha, beta = np.arctan2(ky, kz), np.arctan2(kx, np.hypot(ky, kz))
     return (rotlib.rot_y(alpha) @ rotlib.rot_y(beta) @ rotlib.rot_z(theta)
             @ rotlib.rot_y(-beta) @ rotlib.rot_x(alpha))
+
+
+def scaled_axis_angle(R, axis_factor, angle_factor):
+    axis, angle = sol("ch7_rodrigues", "axis_angle")(R)
+    return axis_factor * axis, angle_factor * angle
 
 
 def orthonormal_only(M, atol=1e-9):
@@ -154,11 +160,8 @@ MISTAKEN = [
      "transposed"),
     ("ch7_rodrigues.rodrigues",
      lambda: (lambda k, t: sol("ch7_rodrigues", "rodrigues")(k, np.radians(t)),), "radians_as_degrees"),
-    ("ch7_rodrigues.axis_angle",
-     lambda: (lambda R: (3 * sol("ch7_rodrigues", "axis_angle")(R)[0], sol("ch7_rodrigues", "axis_angle")(R)[1]),),
-     "axis_not_unit"),
-    ("ch7_rodrigues.axis_angle",
-     lambda: (lambda R: (sol("ch7_rodrigues", "axis_angle")(R)[0], np.degrees(sol("ch7_rodrigues", "axis_angle")(R)[1])),),
+    ("ch7_rodrigues.axis_angle", lambda: (lambda R: scaled_axis_angle(R, 3.0, 1.0),), "axis_not_unit"),
+    ("ch7_rodrigues.axis_angle", lambda: (lambda R: scaled_axis_angle(R, 1.0, 180 / np.pi),),
      "answer_in_degrees"),
     ("ch7_rodrigues.five_rotations", lambda: (five_as_printed,), "notes_typo"),
     ("ch1_so3.is_rotation", lambda: (orthonormal_only,), "accepts_reflection"),
@@ -226,7 +229,8 @@ def test_a_constant_guess_earns_nothing_on_true_false_exercises():
 
 
 def test_zero_score_answers_say_what_is_wrong():
-    assert "expected shape (3, 3)" in verdict("ch5_euler.zyx_euler.examples", lambda a, b, g: [1.0, 2.0]).message
+    short = verdict("ch5_euler.zyx_euler.examples", lambda a, b, g: [1.0, 2.0])
+    assert "expected shape (3, 3)" in short.message
     wrong = verdict("ch5_euler.zyx_euler.examples", lambda a, b, g: 2 * rotlib.rot_z(a))
     assert wrong.fraction == 0.0 and "not a rotation matrix" in wrong.message
     assert "it returned a str" in verdict("ch1_so3.counts.examples", "9, 6, 3").message
@@ -260,12 +264,16 @@ def test_calling_rotlibs_own_version_scores_zero(task_id):
         assert getattr(rotlib, name) is original  # the tripwire is gone afterwards
 
 
-def test_rotlib_still_works_inside_allowed_calls():
-    # rot_y is allowed in five_rotations; rotlib's own internal calls never trip a wire.
-    assert verdict("ch7_rodrigues.five_rotations.hidden", *reference("ch7_rodrigues.five_rotations.hidden")).fraction == 1.0
-    inverse = lambda R: rotlib.matrix_to_euler(R, "ZYX")  # noqa: E731
-    assert verdict("ch6_inverse.is_locked.examples", lambda R, tol=1e-6: bool(
-        abs(abs(inverse(R)[1]) - np.pi / 2) <= tol)).fraction == 0.0  # but matrix_to_euler is forbidden there
+def test_rotlibs_own_calls_pass_the_tripwires():
+    # rotlib functions call each other (matrix_to_axis_angle checks its input with
+    # check_rotation_matrix); only a call from the student's code counts.
+    with tripwires(("check_rotation_matrix", "is_rotation_matrix"), ()) as calls:
+        assert rotlib.matrix_to_axis_angle(np.eye(3))[1] == 0.0
+        assert rotlib.nearest_rotation(2 * np.eye(3)).tolist() == np.eye(3).tolist()
+        assert calls == []
+        with pytest.raises(ForbiddenCall):
+            rotlib.check_rotation_matrix(np.eye(3))
+        assert calls == ["check_rotation_matrix"]
 
 
 GARBAGE = [None, "text", {"error": "x"}, {"forbidden": 3}, [], [[]], [1.0] * 9, [[1.0] * 3] * 3,

@@ -35,7 +35,8 @@ def run(args, cwd, timeout=600):
     # so that its report (stdout) and its log (stderr) stay in order in one stream.
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
            "PYTHONUNBUFFERED": "1"}
-    return subprocess.run(args, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+    return subprocess.run(args, check=False, cwd=cwd, env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT,
                           text=True, timeout=timeout)
 
 
