@@ -1,0 +1,117 @@
+"""The instructor's path on the real assignments, through the command line.
+
+``release`` every assignment, hand one of them to a small class (one
+correct, one blank, one renamed submission), download it as an LMS zip and
+in nbgrader's ``submitted/`` layout, ``grade`` both, and read ``grades.csv``
+and the feedback pages.
+"""
+
+import csv
+import re
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from autograder.course import Course
+
+ROOT = Path(__file__).resolve().parents[2]
+ASSIGNMENT = "ch6_inverse"
+
+
+def cli(*args, cwd=ROOT):
+    result = subprocess.run([sys.executable, "-m", "autograder", *map(str, args)], cwd=cwd,
+                            capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stdout + result.stderr
+    return result.stdout
+
+
+def solved(released, source):
+    """The released notebook with the source's solutions typed in."""
+    answers = {c.metadata["nbgrader"]["grade_id"]:
+               "\n".join(line for line in c.source.split("\n") if "SOLUTION" not in line)
+               for c in source.cells if c.metadata.get("nbgrader", {}).get("solution")}
+    nb = nbformat.from_dict(released)
+    for cell in nb.cells:
+        grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        if grade_id in answers:
+            cell.source = answers[grade_id]
+    return nb
+
+
+@pytest.fixture(scope="module")
+def released(tmp_path_factory):
+    out = tmp_path_factory.mktemp("release")
+    printed = cli("release", "--out", out)
+    return out, printed
+
+
+def test_release_writes_every_assignment_without_solutions(released):
+    out, printed = released
+    assignments = Course().assignments()
+    assert len(assignments) == 7
+    for assignment in assignments:
+        path = out / assignment / f"{assignment}.ipynb"
+        assert str(path) in printed
+        text = path.read_text()
+        assert "BEGIN SOLUTION" not in text and "HIDDEN TESTS" not in text
+        assert "NotImplementedError" in text or "YOUR" in text
+
+
+def _class(released_dir, folder):
+    blank = nbformat.read(released_dir / ASSIGNMENT / f"{ASSIGNMENT}.ipynb", 4)
+    source = nbformat.read(ROOT / "exercises" / ASSIGNMENT / f"{ASSIGNMENT}.ipynb", 4)
+    notebooks = {"ada": solved(blank, source), "bo": blank}
+    for student, nb in notebooks.items():
+        (folder / student).mkdir(parents=True)
+        nbformat.write(nb, folder / student / f"{ASSIGNMENT}.ipynb")
+    (folder / "cy").mkdir()
+    nbformat.write(notebooks["ada"], folder / "cy" / "my copy.ipynb")
+    return folder
+
+
+def sheet(path):
+    with open(path, newline="") as f:
+        return {r["student"]: r for r in csv.DictReader(f)}
+
+
+def test_grade_an_lms_zip_and_nbgrader_submitted_folder(released, tmp_path):
+    out, _ = released
+    folder = _class(out, tmp_path / "downloads")
+    archive = tmp_path / "canvas.zip"
+    with zipfile.ZipFile(archive, "w") as zf:  # Canvas: <login>_<user id>_<submission id>_<file>
+        for number, student in enumerate(("ada", "bo", "cy"), start=1):
+            for path in (folder / student).glob("*.ipynb"):
+                zf.write(path, f"{student}_{100 + number}_{900 + number}_{path.name}")
+    workspace = tmp_path / "grading"
+    printed = cli("grade", ASSIGNMENT, archive, "--out", workspace, "--jobs", "2")
+    assert "3 students" in printed and "notebooks/s" in printed
+    rows = sheet(workspace / "grades.csv")
+    maximum = rows["ada"]["max_score"]
+    assert float(maximum) > 0
+    assert (rows["ada"]["score"], rows["ada"]["status"]) == (maximum, "graded")
+    assert (rows["bo"]["score"], rows["bo"]["status"]) == ("0", "graded")
+    assert (rows["cy"]["score"], rows["cy"]["status"]) == (maximum, "graded")
+    assert "graded 'my copy.ipynb'" in rows["cy"]["detail"]
+
+    page = (workspace / "feedback" / "ada" / ASSIGNMENT / f"{ASSIGNMENT}.html").read_text()
+    assert f"Score: {float(maximum)} / {float(maximum)}" in page
+    assert "HIDDEN TESTS" not in page
+    assert not re.search(rf"{ASSIGNMENT}\.\w+\.hidden", page), "a hidden check id in feedback"
+    blank_page = (workspace / "feedback" / "bo" / ASSIGNMENT / f"{ASSIGNMENT}.html").read_text()
+    assert "CheckFailed" in blank_page
+
+    # The same class in nbgrader's layout grades to the same sheet.
+    submitted = tmp_path / "course" / "submitted"
+    for student in ("ada", "bo", "cy"):
+        (submitted / student / ASSIGNMENT).mkdir(parents=True)
+        for path in (folder / student).glob("*.ipynb"):
+            (submitted / student / ASSIGNMENT / path.name).write_bytes(path.read_bytes())
+    cli("grade", ASSIGNMENT, tmp_path / "course", "--out", tmp_path / "grading2", "--jobs", "1")
+    again = sheet(tmp_path / "grading2" / "grades.csv")
+    assert {s: (r["score"], r["status"]) for s, r in again.items()} == \
+        {s: (r["score"], r["status"]) for s, r in rows.items()}
+    assert cli("export", "--out", workspace).strip().endswith("grades.csv")
