@@ -70,7 +70,8 @@ sphinx:
     # pydata-sphinx-theme logs a console error on a first visit without it.
     html_context:
       default_mode: auto
-    html_static_path: [book/_vendor]
+    html_static_path: [book/_vendor, book/_css]
+    html_css_files: [course.css]
     bibtex_default_style: plain
     mathjax_path: mathjax/tex-mml-chtml.js
     nb_ipywidgets_js:

@@ -8,7 +8,7 @@ numerically against rotlib, which computes the same matrices in floating point.
 
 import sympy as sp
 
-__all__ = ["rot_x", "rot_y", "rot_z"]
+__all__ = ["rot_x", "rot_y", "rot_z", "shorthand"]
 
 
 def rot_x(t):
@@ -24,3 +24,16 @@ def rot_y(t):
 def rot_z(t):
     """Active rotation by the sympy expression ``t`` about z, as a ``sympy.Matrix``."""
     return sp.Matrix([[sp.cos(t), -sp.sin(t), 0], [sp.sin(t), sp.cos(t), 0], [0, 0, 1]])
+
+
+def shorthand(M):
+    """``M`` in Craig's shorthand, for display: cos α becomes c_α, sin α becomes s_α.
+
+    Only sines and cosines of single symbols are replaced, so a result like
+    sin(α - γ) stays as it is.
+    """
+    replacements = {}
+    for symbol in M.free_symbols:
+        replacements[sp.cos(symbol)] = sp.Symbol(f"c_{symbol.name}")
+        replacements[sp.sin(symbol)] = sp.Symbol(f"s_{symbol.name}")
+    return M.subs(replacements)
