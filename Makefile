@@ -12,6 +12,8 @@ JOBS   ?= 2
 .PHONY: help venv vendor jb-version site serve test test-fast chromium bench lab lab-source clean
 
 help:
+	@echo "make release    student versions of the assignments in release/ (ONLY=\"ch1_so3 ...\")"
+	@echo "make grade      grade a class: ASSIGNMENT=ch6_inverse SUBMISSIONS=<folder or zip>"
 	@echo "make site       build the course site into _build/html (warnings are errors)"
 	@echo "make serve      build, then serve it on http://127.0.0.1:$(PORT)"
 	@echo "make test       run every test (library, notebooks, book build, browser)"
@@ -57,7 +59,7 @@ chromium:
 	    echo "error: the browser tests need Chromium: run 'sudo apt-get install -y chromium'"; exit 1; \
 	  fi; }
 
-test: jb-version $(VENDOR) chromium
+test: jb-version $(VENDOR) chromium bwrap
 	$(BIN)/python -m pytest
 
 # Library tests only: seconds, for the edit-test loop.
@@ -92,3 +94,34 @@ lab-source: $(STAMP)
 
 clean:
 	rm -rf _build book/_vendor
+
+# The instructor's autograder (autograder/GUIDE.md).  Student code is run in
+# bubblewrap sandboxes: the Debian package is installed here when missing.
+.PHONY: bwrap release grade
+
+bwrap:
+	@command -v bwrap >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq bubblewrap >/dev/null; \
+	  else \
+	    echo "error: grading needs bubblewrap: run 'sudo apt-get install -y bubblewrap'"; exit 1; \
+	  fi; }
+
+# make release [ONLY="ch1_so3 ch5_euler"] [RELEASE_DIR=release]
+RELEASE_DIR ?= release
+ONLY        ?=
+
+release: $(STAMP)
+	$(BIN)/python -m autograder release $(ONLY) --out $(RELEASE_DIR)
+
+# make grade ASSIGNMENT=ch6_inverse SUBMISSIONS=downloads/ch6.zip
+#            [GRADING_DIR=grading/ch6_inverse] [GRADE_ARGS="--jobs 4 --timeout 60"]
+ASSIGNMENT  ?=
+SUBMISSIONS ?=
+GRADING_DIR ?= grading/$(ASSIGNMENT)
+GRADE_ARGS  ?=
+
+grade: $(STAMP) bwrap
+	@[ -n "$(ASSIGNMENT)" ] && [ -n "$(SUBMISSIONS)" ] || { \
+	  echo "usage: make grade ASSIGNMENT=<id> SUBMISSIONS=<folder or zip> [GRADING_DIR=...] [GRADE_ARGS=...]"; exit 2; }
+	$(BIN)/python -m autograder grade $(ASSIGNMENT) $(SUBMISSIONS) --out $(GRADING_DIR) $(GRADE_ARGS)
