@@ -97,7 +97,7 @@ clean:
 
 # The instructor's autograder (autograder/GUIDE.md).  Student code is run in
 # bubblewrap sandboxes: the Debian package is installed here when missing.
-.PHONY: bwrap release grade
+.PHONY: bwrap release grade bench-grading
 
 bwrap:
 	@command -v bwrap >/dev/null 2>&1 || { \
@@ -125,3 +125,7 @@ grade: $(STAMP) bwrap
 	@[ -n "$(ASSIGNMENT)" ] && [ -n "$(SUBMISSIONS)" ] || { \
 	  echo "usage: make grade ASSIGNMENT=<id> SUBMISSIONS=<folder or zip> [GRADING_DIR=...] [GRADE_ARGS=...]"; exit 2; }
 	$(BIN)/python -m autograder grade $(ASSIGNMENT) $(SUBMISSIONS) --out $(GRADING_DIR) $(GRADE_ARGS)
+
+# Notebooks graded per second, --jobs 1 and 2, on 60 generated submissions.
+bench-grading: $(STAMP) bwrap
+	$(BIN)/python benchmarks/bench_grading.py

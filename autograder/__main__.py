@@ -4,6 +4,7 @@ Commands::
 
     release [ASSIGNMENT ...] --out DIR      student versions, DIR/<assignment>/<notebook>.ipynb
     grade ASSIGNMENT SUBMISSIONS --out DIR [--jobs N] [--timeout S] [--memory MB] [--force]
+          [--shard K/N]
     feedback ASSIGNMENT --out DIR           feedback pages again (after manual grading)
     export --out DIR                        grades.csv again (after manual grading)
 
@@ -29,6 +30,16 @@ def _positive(kind):
             raise argparse.ArgumentTypeError(f"must be positive; got {text}")
         return value
     return parse
+
+
+def _shard(text):
+    try:
+        k, n = (int(part) for part in text.split("/"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a shard looks like 2/5; got {text!r}") from None
+    if not 1 <= k <= n:
+        raise argparse.ArgumentTypeError(f"a shard K/N needs 1 <= K <= N; got {text!r}")
+    return k, n
 
 
 def _parser():
@@ -60,6 +71,9 @@ def _parser():
     sub.add_argument("--memory", type=_positive(int), default=2048, metavar="MB",
                      help="memory limit per notebook, MiB (default: 2048)")
     sub.add_argument("--force", action="store_true", help="re-grade students already graded")
+    sub.add_argument("--shard", type=_shard, default=None, metavar="K/N",
+                     help="grade only the K-th of N disjoint shares of the students "
+                          "(one share per machine)")
     course_options(sub)
 
     sub = commands.add_parser("feedback", help="regenerate the feedback pages from the gradebook")
@@ -87,7 +101,7 @@ def main(argv=None):
             course.folder(args.assignment)
             batch.grade(course, args.assignment, args.submissions, args.out, jobs=args.jobs,
                         timeout=args.timeout, memory_mb=args.memory, force=args.force,
-                        stream=sys.stdout)
+                        shard=args.shard, stream=sys.stdout)
         elif args.command == "feedback":
             for student in batch.regenerate_feedback(args.assignment, args.out):
                 print(student)

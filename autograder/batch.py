@@ -33,7 +33,7 @@ from .sandbox import bwrap_path, prepare_library
 from .submissions import collect
 from .workspace import Workspace
 
-__all__ = ["grade", "export", "regenerate_feedback"]
+__all__ = ["grade", "export", "regenerate_feedback", "in_shard"]
 
 _MAX_NOTEBOOK = 50 * 2**20
 
@@ -310,8 +310,14 @@ def _run_workers(jobs, submissions, assignment, workspace, config, on_record):
                 worker["process"].kill()
 
 
+def in_shard(student, shard):
+    """Whether ``student`` belongs to ``shard`` = (k, n), 1 <= k <= n (a stable split by id)."""
+    k, n = shard
+    return int(hashlib.sha256(student.encode()).hexdigest(), 16) % n == k - 1
+
+
 def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memory_mb=2048,
-          force=False, stream=sys.stderr):
+          force=False, shard=None, stream=sys.stderr):
     """Grade every submission of ``assignment`` in ``submissions`` into the workspace ``out``.
 
     Parameters
@@ -330,6 +336,9 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
         Memory limit of each notebook's process.
     force : bool
         Re-grade students whose record is still current.
+    shard : (int, int), optional
+        ``(k, n)``: grade only the k-th of n disjoint shares of the class
+        (for splitting a class across machines; see :func:`in_shard`).
     stream : file
         Where the progress bar and the summary go.
 
@@ -350,6 +359,8 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
         workspace.save_source_digest(assignment, digest)
     expected = {p.stem: _grade_ids(p) for p in workspace.release_notebooks(assignment)}
     found = collect(submissions, assignment, expected, workspace.staging)
+    if shard is not None:
+        found = [s for s in found if in_shard(s.student, shard)]
     library = prepare_library(workspace.library, course.task_modules)
     options = f"{digest}\0{timeout!r}\0{memory_mb!r}\0" + _files_digest(
         sorted(p for p in library.rglob("*.py")))

@@ -94,3 +94,11 @@ def test_student_ids_are_safe_names():
     assert student_id("Ann Smith (2)") == "Ann_Smith_2"
     assert student_id("../..") == "student"
     assert student_id("o'brien@uni.edu") == "o_brien@uni.edu"
+
+
+def test_shards_split_a_class_into_disjoint_shares():
+    from autograder.batch import in_shard
+    students = [f"student{i:03d}" for i in range(200)]
+    shares = [[s for s in students if in_shard(s, (k, 3))] for k in (1, 2, 3)]
+    assert sorted(sum(shares, [])) == students
+    assert all(40 < len(share) < 100 for share in shares)
