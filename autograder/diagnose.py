@@ -36,7 +36,7 @@ key                     score  the mistake
 ``unnormalised_axis``   0.5    the axis used without normalising it
 ``axis_not_unit``       0.5    an axis returned that is not a unit vector
 ``accepts_reflection``  0.5    det = −1 accepted as a rotation
-``no_tolerance``        0.5    rounding noise rejected (``==``, no tolerance)
+``no_tolerance``        0.5    exact comparison where a tolerance was needed
 ``det_only``            0.5    decided by the determinant alone
 ``atan_quadrant``       0.25   ``atan`` instead of ``atan2``: off by 180°
 ``missing_inverse``     0.25   ``R_sa R_sb`` where ``R_saᵀ R_sb`` was needed
@@ -116,8 +116,9 @@ _CATALOGUE = (
             "you accept matrices with det = -1. Those are reflections (left-handed frames), "
             "not rotations: check the determinant as well."),
     Mistake("no_tolerance", 0.5,
-            "you reject rotation matrices that are off only by rounding. Compare with a "
-            "tolerance (np.allclose(..., atol=atol)), never with ==."),
+            "you compare floating-point numbers exactly, so values that only rounding (or the "
+            "tolerance you were given) separates count as different. Compare with the "
+            "tolerance: abs(x) <= tol, or np.allclose(a, b, rtol=0, atol=atol), never ==."),
     Mistake("det_only", 0.5,
             "you decide by the determinant alone, but a matrix with det = ±1 need not be "
             "orthogonal: check R^T R = I first, then the sign of det R."),
