@@ -61,9 +61,14 @@ def tripwires(names, functions):
     spaces = _namespaces(functions)
     try:
         for name in names:
-            original = getattr(rotlib, name)
+            original = getattr(rotlib, name, None)
+            if original is None:  # already taken away (a grader's sandbox may do that)
+                continue
             wire = _tripwire(name, original, calls)
-            for module in {id(m): m for m in (rotlib, sys.modules[original.__module__])}.values():
+            home = sys.modules.get(getattr(original, "__module__", None) or "")
+            modules = [rotlib] + ([home] if home is not None and home is not rotlib
+                                  and home.__name__.startswith("rotlib.") else [])
+            for module in modules:
                 patched.append((module, name, original))
                 setattr(module, name, wire)
             for space in spaces:

@@ -317,3 +317,16 @@ def test_hidden_cases_depend_on_the_seed_only(task_id):
     assert a != b
     labels = {case["label"] for case in a}
     assert len(labels) >= 2  # random inputs and at least one kind of edge case
+
+
+@pytest.mark.parametrize("take_away", ["replace", "delete"])
+def test_probes_work_where_a_sandbox_took_the_forbidden_function_away(monkeypatch, take_away):
+    def disabled(*args, **kwargs):
+        raise RuntimeError("disabled by the grader")
+
+    if take_away == "replace":
+        monkeypatch.setattr(rotlib, "matrix_to_euler", disabled)
+    else:
+        monkeypatch.delattr(rotlib, "matrix_to_euler")
+    task_id = "ch6_inverse.zyx_inverse.hidden"
+    assert verdict(task_id, *reference(task_id)).fraction == 1.0
