@@ -1,14 +1,17 @@
 """Fetch the site's JavaScript with `npm pack` and lay it out in book/_vendor/.
 
 The built site must not load anything from another host, so MathJax 3, the
-ipywidgets HTML manager and RequireJS are served from the site itself.  The
-folder is deliberately *not* called ``_static``: Jupyter Book 1 adds a
-``<script>`` tag to every page for every .js file under a ``_static`` folder.
+ipywidgets HTML manager and RequireJS are served from the site itself, and
+so is plotly.js for the demos, copied from the plotly wheel of the ``book``
+extra.  The folder is deliberately *not* called ``_static``: Jupyter Book 1
+adds a ``<script>`` tag to every page for every .js file under a ``_static``
+folder.
 Nothing here is committed; ``make site`` runs this once.
 
 Usage: python book/vendor.py
 """
 
+import importlib.resources
 import shutil
 import subprocess
 import sys
@@ -32,6 +35,11 @@ PACKAGES = {
     "requirejs@2.3.7": [
         ("require.js", "require.js"),
     ],
+}
+
+# installed Python package -> list of (path inside the package, path under _vendor)
+WHEEL_FILES = {
+    "plotly": [("package_data/plotly.min.js", "plotly/plotly.min.js")],
 }
 
 
@@ -61,11 +69,18 @@ def main():
                     shutil.copytree(source, target)
                 else:
                     shutil.copy2(source, target)
+    for package, files in WHEEL_FILES.items():
+        for src, dst in files:
+            target = staging / dst
+            target.parent.mkdir(parents=True, exist_ok=True)
+            with importlib.resources.as_file(importlib.resources.files(package) / src) as source:
+                shutil.copy2(source, target)
     # Replace the old folder only once everything arrived.
     shutil.rmtree(VENDOR, ignore_errors=True)
     staging.rename(VENDOR)
-    (VENDOR / ".complete").write_text("\n".join(PACKAGES) + "\n")
-    print(f"vendored {', '.join(PACKAGES)} into {VENDOR.relative_to(HERE.parent)}")
+    names = [*PACKAGES, *WHEEL_FILES]
+    (VENDOR / ".complete").write_text("\n".join(names) + "\n")
+    print(f"vendored {', '.join(names)} into {VENDOR.relative_to(HERE.parent)}")
 
 
 if __name__ == "__main__":
