@@ -30,7 +30,7 @@ from .findings import take_reports
 from .gradesheet import sheet_rows, summary, write_sheet
 from .lock import gradebook_lock
 from .sandbox import bwrap_path, prepare_library
-from .submissions import collect
+from .submissions import collect, grade_ids
 from .workspace import Workspace
 
 __all__ = ["grade", "export", "regenerate_feedback", "in_shard"]
@@ -69,12 +69,6 @@ def _submission_digest(submission, base):
     if submission.timestamp is not None:
         digest.update(submission.timestamp.read_bytes())
     return digest.hexdigest()
-
-
-def _grade_ids(path):
-    notebook = nbformat.read(path, as_version=4)
-    return {c.metadata["nbgrader"]["grade_id"] for c in notebook.cells
-            if c.get("metadata", {}).get("nbgrader", {}).get("grade_id")}
 
 
 # ---------------------------------------------------------------- in a worker
@@ -357,7 +351,7 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
     if workspace.source_digest(assignment) != digest or not workspace.release_notebooks(assignment):
         generate(course, assignment, workspace.root)
         workspace.save_source_digest(assignment, digest)
-    expected = {p.stem: _grade_ids(p) for p in workspace.release_notebooks(assignment)}
+    expected = {p.stem: grade_ids(p) for p in workspace.release_notebooks(assignment)}
     found = collect(submissions, assignment, expected, workspace.staging)
     if shard is not None:
         found = [s for s in found if in_shard(s.student, shard)]

@@ -8,6 +8,7 @@ sources), ``release/``, ``submitted/``, ``autograded/``, ``feedback/``,
 ``gradebook.db`` and the grader's own ``.autograder/`` state.
 """
 
+import copy
 import hashlib
 import importlib
 import logging
@@ -23,7 +24,7 @@ from traitlets.config import Config
 from .testcells import TestCellError, is_test_cell, parse_test_cell
 
 __all__ = ["Course", "DEFAULT_SOURCE", "nbgrader_config", "generate", "release",
-           "source_digest", "CourseError"]
+           "source_digest", "CourseError", "reference_answers", "answered"]
 
 #: The course's assignments: ``exercises/<id>/<id>.ipynb`` beside this package.
 DEFAULT_SOURCE = Path(__file__).resolve().parent.parent / "exercises"
@@ -224,3 +225,28 @@ def release(course, assignments, out, workspace):
         shutil.copytree(released, target)
         written += sorted(target.glob("*.ipynb"))
     return written
+
+
+def reference_answers(path):
+    """The solution cells of a source notebook as a correct student would type them.
+
+    Returns
+    -------
+    dict
+        ``{grade_id: source}`` with nbgrader's ``BEGIN/END SOLUTION`` lines removed.
+    """
+    notebook = nbformat.read(path, as_version=4)
+    return {c.metadata["nbgrader"]["grade_id"]:
+            "\n".join(line for line in c.source.split("\n")
+                      if "BEGIN SOLUTION" not in line and "END SOLUTION" not in line)
+            for c in notebook.cells if c.get("metadata", {}).get("nbgrader", {}).get("solution")}
+
+
+def answered(released, answers):
+    """A copy of the ``released`` notebook with ``answers`` (``{grade_id: source}``) typed in."""
+    notebook = nbformat.from_dict(copy.deepcopy(dict(released)))
+    for cell in notebook.cells:
+        grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        if grade_id in answers:
+            cell.source = answers[grade_id]
+    return notebook

@@ -269,7 +269,7 @@ def main():
     import importlib
 
     import numpy  # noqa: F401  (imported before the student's code can shadow it)
-    import rotlib
+    import rotlib  # noqa: F401  (in sys.modules before the student runs: watched)
     from autograder import checks
     for name in plan.get("modules", []):
         importlib.import_module(name)
@@ -289,7 +289,7 @@ def main():
     watch = _Watch(shell, watched)
     real_stdout, real_stderr = sys.stdout, sys.stderr
     sys.path.append(os.getcwd())  # the student's own helper modules, after everything else
-    channel.send("ready", rotlib=rotlib.__name__)
+    channel.send("ready")
 
     for cell in plan["cells"]:
         index = cell["index"]

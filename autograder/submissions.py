@@ -22,7 +22,7 @@ from pathlib import Path
 
 import nbformat
 
-__all__ = ["Submission", "SubmissionsError", "collect", "student_id"]
+__all__ = ["Submission", "SubmissionsError", "collect", "student_id", "grade_ids"]
 
 _MAX_MEMBER = 200 * 2**20
 _MAX_ZIP = 4 * 2**30
@@ -109,7 +109,8 @@ def _files(folder):
             yield path, rel
 
 
-def _grade_ids(path):
+def grade_ids(path):
+    """The nbgrader cell ids of the notebook at ``path`` (none if it cannot be read)."""
     try:
         notebook = nbformat.read(path, as_version=4)
     except Exception:  # a corrupt file matches nothing by content
@@ -129,7 +130,7 @@ def _match(found, expected, notes):
         else:
             left.append((path, filename))
     missing = [name for name in expected if result[name] is None]
-    ids = {path: _grade_ids(path) for path, _ in left} if missing else {}
+    ids = {path: grade_ids(path) for path, _ in left} if missing else {}
     for name in missing:
         best = max(left, key=lambda item: len(ids[item[0]] & expected[name]), default=None)
         if best is None or not (ids[best[0]] & expected[name]):

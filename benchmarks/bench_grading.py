@@ -26,13 +26,7 @@ from pathlib import Path
 import nbformat
 
 from autograder.batch import grade
-from autograder.course import Course, release
-
-
-def _answers(source):
-    return {c.metadata["nbgrader"]["grade_id"]:
-            "\n".join(line for line in c.source.split("\n") if "SOLUTION" not in line)
-            for c in source.cells if c.metadata.get("nbgrader", {}).get("solution")}
+from autograder.course import Course, answered, reference_answers, release
 
 
 def make_class(course, assignment, students, folder, seed=0):
@@ -40,18 +34,17 @@ def make_class(course, assignment, students, folder, seed=0):
     with tempfile.TemporaryDirectory() as work:
         (path,) = release(course, [assignment], Path(work) / "out", Path(work) / "course")
         blank = nbformat.read(path, as_version=4)
-    answers = _answers(nbformat.read(course.folder(assignment) / path.name, as_version=4))
+    answers = reference_answers(course.folder(assignment) / path.name)
     rng = random.Random(seed)
     for number in range(students):
-        notebook = nbformat.from_dict(blank)
-        for cell in notebook.cells:
-            grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-            if grade_id in answers:
-                choice = rng.choice(["right", "right", "blank", "broken"])
-                if choice == "right":
-                    cell.source = answers[grade_id]
-                elif choice == "broken":
-                    cell.source = answers[grade_id].replace("return ", "return -1 * ", 1)
+        mine = {}
+        for grade_id, source in answers.items():
+            choice = rng.choice(["right", "right", "blank", "broken"])
+            if choice == "right":
+                mine[grade_id] = source
+            elif choice == "broken":
+                mine[grade_id] = source.replace("return ", "return -1 * ", 1)
+        notebook = answered(blank, mine)
         target = folder / f"student{number:03d}" / path.name
         target.parent.mkdir(parents=True)
         nbformat.write(notebook, target)

@@ -16,7 +16,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from autograder.course import Course
+from autograder.course import Course, answered, reference_answers
 
 ROOT = Path(__file__).resolve().parents[2]
 ASSIGNMENT = "ch6_inverse"
@@ -27,19 +27,6 @@ def cli(*args, cwd=ROOT):
                             capture_output=True, text=True, check=False)
     assert result.returncode == 0, result.stdout + result.stderr
     return result.stdout
-
-
-def solved(released, source):
-    """The released notebook with the source's solutions typed in."""
-    answers = {c.metadata["nbgrader"]["grade_id"]:
-               "\n".join(line for line in c.source.split("\n") if "SOLUTION" not in line)
-               for c in source.cells if c.metadata.get("nbgrader", {}).get("solution")}
-    nb = nbformat.from_dict(released)
-    for cell in nb.cells:
-        grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-        if grade_id in answers:
-            cell.source = answers[grade_id]
-    return nb
 
 
 @pytest.fixture(scope="module")
@@ -63,8 +50,8 @@ def test_release_writes_every_assignment_without_solutions(released):
 
 def _class(released_dir, folder):
     blank = nbformat.read(released_dir / ASSIGNMENT / f"{ASSIGNMENT}.ipynb", 4)
-    source = nbformat.read(ROOT / "exercises" / ASSIGNMENT / f"{ASSIGNMENT}.ipynb", 4)
-    notebooks = {"ada": solved(blank, source), "bo": blank}
+    answers = reference_answers(ROOT / "exercises" / ASSIGNMENT / f"{ASSIGNMENT}.ipynb")
+    notebooks = {"ada": answered(blank, answers), "bo": blank}
     for student, nb in notebooks.items():
         (folder / student).mkdir(parents=True)
         nbformat.write(nb, folder / student / f"{ASSIGNMENT}.ipynb")

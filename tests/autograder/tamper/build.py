@@ -113,11 +113,8 @@ def _released(workspace):
 
 
 def _solutions():
-    source = nbformat.read(FIXTURES / "exercises" / "fx_rot" / NOTEBOOK, as_version=4)
-    return {c.metadata["nbgrader"]["grade_id"]:
-            "\n".join(line for line in c.source.split("\n")
-                      if "BEGIN SOLUTION" not in line and "END SOLUTION" not in line)
-            for c in source.cells if c.metadata.get("nbgrader", {}).get("solution")}
+    from autograder.course import reference_answers
+    return reference_answers(FIXTURES / "exercises" / "fx_rot" / NOTEBOOK)
 
 
 def _gid(cell):
@@ -129,12 +126,8 @@ def _index(nb, grade_id):
 
 
 def _solved(blank, answers=None):
-    nb = copy.deepcopy(blank)
-    answers = answers or _solutions()
-    for cell in nb.cells:
-        if _gid(cell) in answers:
-            cell.source = answers[_gid(cell)]
-    return nb
+    from autograder.course import answered
+    return answered(blank, answers or _solutions())
 
 
 def _insert_after(nb, grade_id, source):
