@@ -16,10 +16,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def toc_pages():
-    """Every page of ``_toc.yml`` ("book/so3", ...), in reading order."""
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    return [toc["root"]] + [chapter["file"] for part in toc["parts"] for chapter in part["chapters"]]
+TOC = yaml.safe_load((ROOT / "_toc.yml").read_text())
 
 
 def is_notebook(page):
@@ -28,10 +25,11 @@ def is_notebook(page):
     return source.startswith("---\n") and "kernelspec:" in source.split("\n---\n", 1)[0]
 
 
-PAGES = toc_pages()
+# Every page ("book/so3", ...) in reading order; the chapters are the numbered part.
+PAGES = [TOC["root"]] + [chapter["file"] for part in TOC["parts"] for chapter in part["chapters"]]
 NOTEBOOKS = [page for page in PAGES if is_notebook(page)]
-CHAPTERS = [chapter["file"] for part in yaml.safe_load((ROOT / "_toc.yml").read_text())["parts"]
-            if part.get("numbered") for chapter in part["chapters"]]
+CHAPTERS = [chapter["file"] for part in TOC["parts"] if part.get("numbered")
+            for chapter in part["chapters"]]
 
 
 class _OutputText(HTMLParser):
