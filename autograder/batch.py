@@ -29,7 +29,7 @@ from .course import generate, nbgrader_config, source_digest
 from .findings import take_reports
 from .gradesheet import sheet_rows, summary, write_sheet
 from .lock import gradebook_lock
-from .sandbox import bwrap_path, prepare_library
+from .sandbox import bwrap_path, preflight, prepare_library
 from .submissions import collect, grade_ids
 from .workspace import Workspace
 
@@ -356,6 +356,7 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
     if shard is not None:
         found = [s for s in found if in_shard(s.student, shard)]
     library = prepare_library(workspace.library, course.task_modules)
+    preflight(library, workspace.scratch)
     options = f"{digest}\0{timeout!r}\0{memory_mb!r}\0" + _files_digest(
         sorted(p for p in library.rglob("*.py")))
     pending = []

@@ -122,7 +122,10 @@ class SandboxExecute(NbGraderPreprocessor):
             report.timed_out = True
             cells = ", ".join(str(i + 1) for i in result.timed_out)
             report.problems.append(f"cell(s) {cells} ran longer than {self.timeout:g} s")
-        if not result.finished:
+        if not result.ready:  # nothing of the student's had run: the grader's failure
+            report.grader_errors.append(f"the sandbox did not start: {result.ended}; "
+                                        f"{result.console[-500:]}")
+        elif not result.finished:
             report.crashed = True
             report.problems.append(result.ended)
 

@@ -32,7 +32,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["Limits", "RunResult", "SandboxError", "bwrap_path", "prepare_library", "run_plan"]
+__all__ = ["Limits", "RunResult", "SandboxError", "bwrap_path", "prepare_library", "run_plan",
+           "preflight"]
 
 _BOOT = ("import sys; sys.path.insert(0, '/opt/grader'); "
          "from autograder.runner import main; main()")
@@ -88,6 +89,8 @@ class RunResult:
     ----------
     events : list of dict
         The channel's messages that carried the run's token, in order.
+    ready : bool
+        Whether the runner started (imported everything) before any student code.
     finished : bool
         Whether the runner reported ``done``.
     timed_out : list of int
@@ -104,6 +107,7 @@ class RunResult:
     """
 
     events: list = field(default_factory=list)
+    ready: bool = False
     finished: bool = False
     timed_out: list = field(default_factory=list)
     ended: str = ""
@@ -169,7 +173,7 @@ def _font_cache(folder):
 
 
 def _mounts(library, scratch):
-    """bubblewrap arguments: what the sandbox sees."""
+    """bubblewrap arguments: what the sandbox sees (later mounts go over earlier ones)."""
     args = ["--ro-bind", "/usr", "/usr"]
     for name in ("bin", "lib", "lib64", "sbin"):
         path = Path("/") / name
@@ -177,14 +181,13 @@ def _mounts(library, scratch):
             args += ["--symlink", os.readlink(path), str(path)]
         elif path.is_dir():
             args += ["--ro-bind", str(path), str(path)]
+    args += ["--proc", "/proc", "--dev", "/dev", "--size", str(256 * 2**20), "--tmpfs", "/tmp"]
+    # The Python installation may live anywhere, even under /tmp: bound after the tmpfs.
     prefixes = {os.path.realpath(p) for p in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
     for prefix in sorted(prefixes):
         if not prefix.startswith("/usr/"):
             args += ["--ro-bind", prefix, prefix]
-    args += ["--ro-bind", str(library), "/opt/grader",
-             "--bind", str(scratch), _HOME,
-             "--proc", "/proc", "--dev", "/dev",
-             "--size", str(256 * 2**20), "--tmpfs", "/tmp",
+    args += ["--ro-bind", str(library), "/opt/grader", "--bind", str(scratch), _HOME,
              "--remount-ro", "/", "--chdir", _WORK]
     return args
 
@@ -416,7 +419,7 @@ def _watch(proc, reader, result, limits, channel_r, info_r, started):
                     if event["event"] == "start" and isinstance(event.get("cell"), int):
                         current, phase_started, interrupted = event["cell"], time.monotonic(), None
                     elif event["event"] == "ready":
-                        phase_started = time.monotonic()
+                        result.ready, phase_started = True, time.monotonic()
                     elif event["event"] == "done":
                         result.finished = True
                 if reader.total > limits.channel_limit:
@@ -467,3 +470,17 @@ def _kill(proc, child):
                 os.kill(pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
+
+
+def preflight(library, scratch_root):
+    """Run one empty cell in the sandbox; :class:`SandboxError` with the reason if it fails.
+
+    Before the runner reports ``ready`` no student code has run, so a failure
+    there is the grader's (an installation problem), never a student's.
+    """
+    plan = {"cells": [{"index": 0, "kind": "code", "source": "pass"}], "modules": []}
+    result = run_plan(plan, library=library, scratch_root=scratch_root,
+                      limits=Limits(cell_timeout=30))
+    if not result.finished:
+        raise SandboxError(f"the sandbox does not start on this machine: {result.ended}\n"
+                           f"{result.console[-2000:]}")

@@ -102,3 +102,24 @@ def test_grade_an_lms_zip_and_nbgrader_submitted_folder(released, tmp_path):
     assert {s: (r["score"], r["status"]) for s, r in again.items()} == \
         {s: (r["score"], r["status"]) for s, r in rows.items()}
     assert cli("export", "--out", workspace).strip().endswith("grades.csv")
+
+
+def test_every_assignment_grades_its_reference_answers_full_and_a_blank_zero(released, tmp_path):
+    """The grader and the course's checks agree: no false flag, no lost point, on all seven."""
+    import io
+
+    from autograder.batch import grade
+    out, _ = released
+    course = Course()
+    for assignment in course.assignments():
+        blank = nbformat.read(out / assignment / f"{assignment}.ipynb", 4)
+        answers = reference_answers(course.folder(assignment) / f"{assignment}.ipynb")
+        for student, nb in (("ref", answered(blank, answers)), ("blank", blank)):
+            (tmp_path / assignment / student).mkdir(parents=True)
+            nbformat.write(nb, tmp_path / assignment / student / f"{assignment}.ipynb")
+        rows = grade(course, assignment, tmp_path / assignment, tmp_path / "ws", jobs=2,
+                     stream=io.StringIO())
+        mine = {r["student"]: r for r in rows if r["assignment"] == assignment}
+        assert (mine["ref"]["score"], mine["ref"]["status"], mine["ref"]["detail"]) == \
+            (mine["ref"]["max_score"], "graded", ""), mine["ref"]
+        assert (mine["blank"]["score"], mine["blank"]["status"]) == ("0", "graded"), mine["blank"]

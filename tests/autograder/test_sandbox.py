@@ -90,3 +90,11 @@ def test_a_missing_bubblewrap_says_how_to_install_it(monkeypatch):
     monkeypatch.setattr(sandbox.shutil, "which", lambda name: None)
     with pytest.raises(SandboxError, match="apt-get install -y bubblewrap"):
         sandbox.bwrap_path()
+
+
+def test_a_sandbox_that_cannot_start_stops_the_command_not_the_students(library, tmp_path,
+                                                                         monkeypatch):
+    sandbox.preflight(library, tmp_path)
+    monkeypatch.setattr(sandbox, "_BOOT", "import no_such_module_anywhere")
+    with pytest.raises(SandboxError, match="no_such_module_anywhere"):
+        sandbox.preflight(library, tmp_path)
