@@ -160,6 +160,10 @@ def grade_student(submission, assignment, workspace, config):
     from nbgrader.converters import Autograde, GenerateFeedback
 
     lock = gradebook_lock(workspace.lock_file)
+    for step in ("autograded", "feedback"):  # nothing of an earlier grading may stand in
+        old = workspace.root / step / submission.student / assignment
+        if old.exists():
+            shutil.rmtree(old)
     statuses = {}
     staged = _stage(submission, assignment, workspace, statuses)
     take_reports(submission.student)

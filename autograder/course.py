@@ -119,7 +119,8 @@ def nbgrader_config(root, **grading):
                                         IgnorePattern, LimitOutput, OverwriteCells,
                                         OverwriteKernelspec, SaveAutoGrades)
 
-    from .execute import LockedGetGrades, SandboxExecute
+    from .execute import SandboxExecute
+    from .feedback import FeedbackHTMLExporter, LockedGetGrades
     from .sanitize import TrustCells
 
     root = Path(root).resolve()
@@ -143,6 +144,7 @@ def nbgrader_config(root, **grading):
     # Feedback never shows hidden tests or mark schemes, and renders no active content.
     c.GenerateFeedback.preprocessors = [ClearHiddenTests, ClearMarkScheme, LockedGetGrades,
                                         CSSHTMLHeaderPreprocessor]
+    c.GenerateFeedback.exporter_class = FeedbackHTMLExporter
     c.HTMLExporter.sanitize_html = True
     for key, value in grading.items():
         setattr(c.SandboxExecute, key, value)

@@ -19,7 +19,7 @@ released, hidden tests restored), and
 from pathlib import Path
 
 import nbformat
-from nbgrader.preprocessors import GetGrades, NbGraderPreprocessor
+from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Float, Integer, List, Unicode
 
 from .checks import Verdict, get_task, make_cases, seed_for
@@ -29,7 +29,7 @@ from .sandbox import Limits, run_plan
 from .scan import scan_cells
 from .testcells import is_test_cell, parse_test_cell
 
-__all__ = ["SandboxExecute", "LockedGetGrades"]
+__all__ = ["SandboxExecute"]
 
 
 def _is_locked(cell):
@@ -197,16 +197,3 @@ class SandboxExecute(NbGraderPreprocessor):
                 traceback=[f"CheckFailed: 0 of {points:g} points"])]
         return [stdout, nbformat.v4.new_output(
             "execute_result", data={"text/plain": repr(earned)}, execution_count=cell.execution_count)]
-
-
-class LockedGetGrades(GetGrades):
-    """nbgrader's GetGrades (scores into the feedback) under the workspace's gradebook lock."""
-
-    lock_file = Unicode("").tag(config=True)
-
-    def preprocess(self, nb, resources):
-        lock = gradebook_lock(self.lock_file)
-        if lock is None:
-            return super().preprocess(nb, resources)
-        with lock.held():
-            return super().preprocess(nb, resources)
