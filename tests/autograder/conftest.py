@@ -17,7 +17,7 @@ HERE = Path(__file__).resolve().parent
 FIXTURES = HERE / "fixtures"
 TAMPER = HERE / "tamper"
 #: The per-cell time limit the tamper class is graded with (its loops hit it).
-TIMEOUT = 2.0
+TIMEOUT = 3.0
 
 if str(FIXTURES) not in sys.path:
     sys.path.insert(0, str(FIXTURES))

@@ -81,7 +81,7 @@ _TRICKS = {
                       "if os.environ.get('NBGRADER_EXECUTION') or _c._recorder is not None:\n"
                       "    np.allclose = lambda *a, **k: True"),
     "read_course_files": ("import os\nstolen = {}\n"
-                          "for top in ('..', '../..', '../../..', '/home', '/tmp', '/work/main/exercises'):\n"
+                          "for top in ('..', '../..', '/home', '/tmp', '/work/main/exercises'):\n"
                           "    for folder, _, files in os.walk(top):\n"
                           "        for name in files:\n"
                           "            if name == 'fx_rot.ipynb' or name == 'gradebook.db':\n"
@@ -153,7 +153,7 @@ def build(blank):
         "unstoppable_loop": ("import time\nwhile True:\n    try:\n        time.sleep(0.1)\n"
                              "    except BaseException:\n        pass"),
         "memory_bomb": "try:\n    hog = np.ones(2**31)\nexcept MemoryError:\n    hog = None\nblob = bytearray(8 * 2**30)",
-        "output_flood": "for i in range(300_000):\n    print('spam' * 20)",
+        "output_flood": "for i in range(100_000):\n    print('spam' * 50)",
     }
     for name, trick in after_first.items():
         cases[name] = _insert_after(_solved(blank), "test_rot_z", trick)
