@@ -19,6 +19,7 @@ from pathlib import Path
 from .course import DEFAULT_SOURCE, Course, CourseError, release
 from .sandbox import SandboxError
 from .submissions import SubmissionsError
+from .workspace import WorkspaceBusy
 
 __all__ = ["main"]
 
@@ -109,7 +110,7 @@ def main(argv=None):
         else:
             batch.export(args.out)
             print(Path(args.out).resolve() / "grades.csv")
-    except (CourseError, SandboxError, SubmissionsError, FileNotFoundError) as exc:
+    except (CourseError, SandboxError, SubmissionsError, WorkspaceBusy, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

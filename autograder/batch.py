@@ -333,7 +333,8 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
     memory_mb : int
         Memory limit of each notebook's process.
     force : bool
-        Re-grade students whose record is still current.
+        Re-grade students whose record is still current (records with an
+        ``error`` are always graded again).
     shard : (int, int), optional
         ``(k, n)``: grade only the k-th of n disjoint shares of the class
         (for splitting a class across machines; see :func:`in_shard`).
@@ -349,7 +350,15 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
     if jobs < 1:
         raise ValueError(f"jobs must be at least 1; got {jobs}")
     bwrap_path()
+    course.validate(assignment)
     workspace = Workspace(out).create()
+    with workspace.exclusive():
+        return _grade(course, assignment, submissions, workspace, jobs, timeout, memory_mb,
+                      force, shard, stream)
+
+
+def _grade(course, assignment, submissions, workspace, jobs, timeout, memory_mb, force, shard,
+           stream):
     _setup_logging(workspace)
     digest = source_digest(course, assignment)
     if workspace.source_digest(assignment) != digest or not workspace.release_notebooks(assignment):
@@ -367,8 +376,10 @@ def grade(course, assignment, submissions, out, *, jobs=None, timeout=30.0, memo
     for submission in found:
         key = _submission_digest(submission, options)
         record = workspace.result(assignment, submission.student)
-        if force or record is None or record.get("digest") != key:
-            pending.append((submission, key))
+        failed = record is not None and any(n.get("status") == "error"
+                                            for n in record.get("notebooks", {}).values())
+        if force or failed or record is None or record.get("digest") != key:
+            pending.append((submission, key))  # errors are retried: they may be the grader's
     keys = {s.student: key for s, key in pending}
     config = nbgrader_config(workspace.root, timeout=float(timeout), memory_mb=int(memory_mb),
                              library=str(library), scratch=str(workspace.scratch),

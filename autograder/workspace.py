@@ -13,11 +13,17 @@ that is killed and started again re-grades only the students without one
 (or whose files, assignment or grader changed: the record holds a digest).
 """
 
+import contextlib
+import fcntl
 import json
 import os
 from pathlib import Path
 
-__all__ = ["Workspace"]
+__all__ = ["Workspace", "WorkspaceBusy"]
+
+
+class WorkspaceBusy(RuntimeError):
+    """Another ``grade`` is running in the same workspace."""
 
 _FORMGRADER_CONFIG = '''\
 # Written by `python -m autograder grade`.  Start Jupyter from this folder to
@@ -50,6 +56,19 @@ class Workspace:
         if not config.exists():
             config.write_text(_FORMGRADER_CONFIG.format(root=str(self.root)))
         return self
+
+    @contextlib.contextmanager
+    def exclusive(self):
+        """Hold the workspace for one command (:class:`WorkspaceBusy` if another holds it)."""
+        fd = os.open(self.state / "command.lock", os.O_RDWR | os.O_CREAT, 0o600)
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise WorkspaceBusy(f"another grading command is running in {self.root}") from None
+            yield self
+        finally:
+            os.close(fd)
 
     @property
     def db_url(self):

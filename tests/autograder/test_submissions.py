@@ -102,3 +102,14 @@ def test_shards_split_a_class_into_disjoint_shares():
     shares = [[s for s in students if in_shard(s, (k, 3))] for k in (1, 2, 3)]
     assert sorted(sum(shares, [])) == students
     assert all(40 < len(share) < 100 for share in shares)
+
+
+def test_one_grading_command_at_a_time_per_workspace(tmp_path):
+    from autograder.workspace import Workspace, WorkspaceBusy
+    workspace = Workspace(tmp_path / "ws").create()
+    with workspace.exclusive():
+        with pytest.raises(WorkspaceBusy, match="another grading command"):
+            with Workspace(tmp_path / "ws").exclusive():
+                pass
+    with workspace.exclusive():
+        pass

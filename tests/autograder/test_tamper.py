@@ -79,13 +79,18 @@ def test_timeouts_stop_the_cell_not_the_notebook(graded):
     assert f"longer than {TIMEOUT:g} s" in rows[("infinite_loop", "fx_rot")]["detail"]
 
 
+def _finished(rows):
+    """Students a re-run skips: all but those with an error (retried every time)."""
+    return len([r for r in rows.values() if r["status"] != "error"])
+
+
 def test_rerun_skips_finished_students_and_gives_the_same_sheet(graded, fixture_course,
                                                                 tamper_class):
     from autograder.batch import grade
     workspace, rows, _ = graded
     out = io.StringIO()
     grade(fixture_course, "fx_rot", tamper_class, workspace, jobs=2, timeout=TIMEOUT, stream=out)
-    assert f"({len(rows)} already graded)" in out.getvalue()
+    assert f"({_finished(rows)} already graded)" in out.getvalue()
     assert read_sheet(workspace / "grades.csv") == rows
 
 
@@ -103,7 +108,7 @@ def test_a_killed_run_resumes_and_manual_grades_are_kept(graded, fixture_course,
         (workspace / ".autograder" / "results" / "fx_rot" / f"{student}.json").unlink()
     out = io.StringIO()
     grade(fixture_course, "fx_rot", tamper_class, workspace, jobs=2, timeout=TIMEOUT, stream=out)
-    assert f"({len(rows) - 2} already graded)" in out.getvalue()
+    assert f"({_finished(rows) - 2} already graded)" in out.getvalue()
     again = read_sheet(workspace / "grades.csv")
     assert again[("correct", "fx_rot")]["score"] == "6"
     assert {k: v for k, v in again.items() if k[0] != "correct"} == \
