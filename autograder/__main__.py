@@ -113,6 +113,10 @@ def main(argv=None):
     except (CourseError, SandboxError, SubmissionsError, WorkspaceBusy, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("\ninterrupted: every student finished so far is kept; run the same command "
+              "again to grade the rest", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -205,7 +205,19 @@ def grade_student(submission, assignment, workspace, config):
                           for name, (status, detail) in sorted(statuses.items())}}
 
 
+def _die_with_parent():
+    """Linux: SIGKILL this worker when the grading command dies (its sandboxes follow)."""
+    import ctypes
+    import signal
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the command's to handle
+    if os.getppid() == 1:
+        os._exit(1)  # the command died before the request took effect
+
+
 def _worker(connection, assignment, root, config):
+    _die_with_parent()
     workspace = Workspace(root)
     _setup_logging(workspace)
     # nbgrader 0.9.6 with SQLAlchemy 2 warns on every new submission; the log keeps them.
@@ -296,6 +308,10 @@ def _run_workers(jobs, submissions, assignment, workspace, config, on_record):
                     worker["job"] = None
                     on_record(record)
                     feed(worker)
+    except BaseException:  # Ctrl-C or a failure here: stop the students being graded now
+        for worker in workers:
+            worker["process"].kill()
+        raise
     finally:
         for worker in workers:
             try:
