@@ -66,6 +66,7 @@ sphinx:
   local_extensions:
     notebook_download: book/_ext
     no_thebe: book/_ext
+    demo_pages: book/_ext   # the demos on the static site (book/demos.py)
   config:
     # pydata-sphinx-theme logs a console error on a first visit without it.
     html_context:

@@ -209,14 +209,17 @@ class Demo:
         def redraw(change=None):
             state = {control.name: w.value for control, w in zip(self.controls, controls)}
             panels, rows, _ = self.scene(**state)
+            fig = draw_scene(panels)
             with picture:
                 picture.clear_output(wait=True)
-                figures.show(draw_scene(panels))
+                figures.show(fig)
+            plt.close(fig)  # a backend other than inline keeps shown figures open
             values.value = rows_html(rows)
 
         for w in controls:
             w.observe(redraw, names="value")
         redraw()
+        values.layout = widgets.Layout(flex="1 1 22em")
         return widgets.VBox([widgets.HTML(f"<b>{html.escape(self.title)}</b>"),
                              widgets.HBox(controls, layout=widgets.Layout(flex_flow="row wrap")),
                              widgets.HBox([picture, values],
@@ -342,10 +345,15 @@ def format_value(kind, value):
 
 
 def rows_html(rows):
-    """The printed values: ``rows`` is a list of ``(label, kind, value)``."""
-    items = "".join(f"<div><dt>{html.escape(label)}</dt><dd>{format_value(kind, value)}</dd></div>"
-                    for label, kind, value in rows)
-    return f"<dl>{items}</dl>"
+    """The printed values, one labelled row each: ``rows`` lists ``(label, kind, value)``.
+
+    A plain two-column table, readable without the site's style sheet (in
+    JupyterLab, or printed).
+    """
+    items = "".join(f'<tr><th scope="row">{html.escape(label)}</th>'
+                    f"<td>{format_value(kind, value)}</td></tr>" for label, kind, value in rows)
+    return f'<table class="rot-demo-rows"><tbody>{items}</tbody></table>'
+
 
 
 # --- tables for the site --------------------------------------------------------------------

@@ -9,7 +9,9 @@ so the widgets would be dead; this extension
   ``demos.css`` to the pages that hold a demo, and to no other page;
 * drops MyST-NB's saved widget state and widget manager (4 MB of JavaScript)
   from a page when none of its widget views is shown, which is every page
-  whose only widgets are demos.
+  whose only widgets are demos;
+* rebuilds when a file of ``demo_assets`` changed, since Sphinx copies static
+  files only on a build that writes pages.
 """
 
 from pathlib import Path
@@ -51,7 +53,18 @@ def add_demo_assets(app, pagename, templatename, context, doctree):
     app.add_css_file("demos.css")
 
 
+def refresh_changed_assets(app, env, added, changed, removed):
+    """Re-read the root page (so that the build writes, and copies static files) if
+    ``demo_assets`` differs from its copy in the built site."""
+    built = Path(app.outdir) / "_static"
+    stale = [path.name for path in ASSETS.iterdir()
+             if not (built / path.name).is_file()
+             or (built / path.name).read_bytes() != path.read_bytes()]
+    return [app.config.root_doc] if stale and app.config.root_doc in env.found_docs else []
+
+
 def setup(app):
     app.connect("config-inited", prefer_html)
+    app.connect("env-get-outdated", refresh_changed_assets)
     app.connect("html-page-context", add_demo_assets, priority=400)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -269,8 +269,9 @@
     }
   }
   function rowsHtml(rows) {
-    return "<dl>" + rows.map(([label, kind, value]) =>
-      `<div><dt>${escapeHtml(label)}</dt><dd>${formatValue(kind, value)}</dd></div>`).join("") + "</dl>";
+    return '<table class="rot-demo-rows"><tbody>' + rows.map(([label, kind, value]) =>
+      `<tr><th scope="row">${escapeHtml(label)}</th><td>${formatValue(kind, value)}</td></tr>`).join("") +
+      "</tbody></table>";
   }
 
   // --- plotly traces ----------------------------------------------------------------------
@@ -359,7 +360,7 @@
         out["scene" + suffix] = {
           domain: { x: domain, y: [0, 0.96] }, aspectmode: "cube", uirevision: "keep",
           xaxis: axis("x"), yaxis: axis("y"), zaxis: axis("z"),
-          camera: { eye: { x: 1.35, y: 0.95, z: 0.7 } }, // about matplotlib's view (22°, 35°)
+          camera: { eye: { x: 1.15, y: 0.8, z: 0.6 } }, // about matplotlib's view (22°, 35°)
         };
       } else {
         out["xaxis" + suffix] = { domain: domain, range: range, zerolinecolor: GREY,
@@ -439,13 +440,13 @@
       const result = scene(data, state, specs);
       const textColour = getComputedStyle(root).color;
       const traces = result.panels.flatMap((panel, p) => panelTraces(panel, p, data.colours, textColour));
-      window.Plotly.react(plot, traces, layout(result.panels, textColour),
+      const drawn = window.Plotly.react(plot, traces, layout(result.panels, textColour),
         { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["sendDataToCloud"] });
       values.innerHTML = rowsHtml(result.rows);
       plot.setAttribute("aria-label", `${data.title}. ${result.summary} Drag to turn the view.`);
       renders += 1;
       // Read by the browser tests (tests/site).
-      root.rotDemo = { state: state, rows: result.rows, renders: renders };
+      root.rotDemo = { state: state, rows: result.rows, renders: renders, drawn: drawn };
       root.dataset.renders = String(renders);
     }
 

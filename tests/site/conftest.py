@@ -1,0 +1,86 @@
+"""Fixtures of the site tests: the built site on 127.0.0.1, Debian's Chromium, page visits.
+
+The browser is Debian's ``/usr/bin/chromium`` driven by Python Playwright
+(never Playwright's own browser download).  ``make test`` installs it when
+it is missing and it runs as root (``make chromium``); otherwise the browser
+tests fail saying what to install.  When a test that looked at a page fails,
+a full-page screenshot is kept in ``tests/artifacts/`` (git-ignored), next to
+the before/after screenshots of every demo control the visits moved.
+"""
+
+import functools
+import sys
+import threading
+from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+
+import pytest
+
+from .visit import Visits
+
+ROOT = Path(__file__).resolve().parents[2]
+ARTIFACTS = ROOT / "tests" / "artifacts"
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+
+# The chapters import book/demos.py and book/figures.py from their own folder; so do the tests.
+if str(ROOT / "book") not in sys.path:
+    sys.path.insert(0, str(ROOT / "book"))
+
+
+class _QuietHandler(SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # one line per request would drown pytest's output
+        pass
+
+
+@pytest.fixture(scope="session")
+def site_url(built_site):
+    """The built site served on 127.0.0.1 (a free port) for the whole session."""
+    server = ThreadingHTTPServer(("127.0.0.1", 0),
+                                 functools.partial(_QuietHandler, directory=str(built_site)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_port}/"
+    server.shutdown()
+    thread.join()
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless Debian Chromium, or a failure saying how to install it."""
+    if not CHROMIUM.is_file():
+        pytest.fail("the browser tests need Debian's Chromium at /usr/bin/chromium: run "
+                    "`make chromium` as root, or `sudo apt-get install -y chromium`",
+                    pytrace=False)
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), headless=True,
+                                             args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()
+
+
+@pytest.fixture(scope="session")
+def visits(browser, site_url):
+    """Each page visited once (``visits.get("book/so3.html")``), recorded for every test."""
+    return Visits(browser, site_url, ARTIFACTS / "demos")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Keep a screenshot of the page a failed test looked at."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.when != "call" or not report.failed:
+        return
+    visits = item.funcargs.get("visits")
+    path = getattr(item, "callspec", None) and item.callspec.params.get("path")
+    visit = visits.recorded(path) if visits is not None and path else None
+    if visit is None:  # a visit that broke off saved its own screenshot
+        return
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    target = ARTIFACTS / f"{item.name.replace('/', '_')}.png"
+    target.write_bytes(visit.screenshot)
+    report.sections.append(("screenshot", str(target)))

@@ -1,0 +1,185 @@
+"""The published site in a real browser: every page of the table of contents, and every demo.
+
+Each page is visited once (``visits`` in conftest.py) and every test reads
+that visit; failing tests leave a screenshot in ``tests/artifacts/``.
+"""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import demos
+
+from .visit import Visit, changed_fraction
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def toc_pages():
+    """Every page of ``_toc.yml`` as built (``book/so3.html``, ...), in reading order."""
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    files = [toc["root"]] + [chapter["file"] for part in toc["parts"] for chapter in part["chapters"]]
+    return [f"{file}.html" for file in files]
+
+
+PAGES = toc_pages()
+# The demos each chapter shows (book/demos.py), by the name demos.js knows them by.
+CHAPTER_DEMOS = {
+    "book/axes_vs_points.html": ["axes_points"],
+    "book/fixed_vs_body.html": ["fixed_body"],
+    "book/euler_angles.html": ["euler"],
+    "book/gimbal_lock.html": ["gimbal"],
+    "book/angle_axis.html": ["axis_angle"],
+}
+DEMO_CASES = [(path, name) for path, names in CHAPTER_DEMOS.items() for name in names]
+FACTORIES = {factory().name: factory for factory in (demos.euler_angles, demos.gimbal_lock,
+                                                     demos.axes_vs_points, demos.fixed_vs_body,
+                                                     demos.axis_angle)}
+
+# Console messages known to be harmless, each matched on (type, text, source URL).
+ALLOWED_CONSOLE = [
+    # Chromium asks every site for /favicon.ico (now and then, headless); the book has none.
+    ("error", re.compile(r"^Failed to load resource: .* 404"), re.compile(r"/favicon\.ico$")),
+    # plotly.js measures text on a 2-D canvas; Chromium suggests a faster canvas mode.
+    ("warning", re.compile(r"^Canvas2D: Multiple readback operations using getImageData"),
+     re.compile(r"/_static/plotly/plotly\.min\.js")),
+    # Software WebGL (no GPU here) reporting that the tests' screenshots read pixels back.
+    ("warning", re.compile(r"GL Driver Message .*GPU stall due to ReadPixels"), re.compile(r"")),
+]
+
+
+def console_errors(visit):
+    """The page's errors, uncaught exceptions and warnings, less the allowed ones."""
+    return [(kind, text, url) for kind, text, url in visit.console
+            if kind in ("error", "pageerror", "warning")
+            and not any(kind == k and t.search(text) and u.search(url)
+                        for k, t, u in ALLOWED_CONSOLE)]
+
+
+def demo_visit(visits, path, name):
+    found = [demo for demo in visits.get(path).demos if demo.name == name]
+    assert found, f"{path}: no demo {name!r} on the page (found {[d.name for d in visits.get(path).demos]})"
+    return found[0]
+
+
+def test_every_chapter_demo_is_checked():
+    assert {name for _, name in DEMO_CASES} == set(FACTORIES)
+    assert set(CHAPTER_DEMOS) <= set(PAGES)
+
+
+@pytest.mark.parametrize("path", PAGES)
+def test_page_loads_without_console_errors(visits, path):
+    visit = visits.get(path)
+    assert not console_errors(visit), console_errors(visit)
+    assert visit.failed == [], f"answers >= 400: {visit.failed}"
+
+
+@pytest.mark.parametrize("path", PAGES)
+def test_mathjax_typesets_every_formula(visits, path):
+    math = visits.get(path).math
+    assert not math["untypeset"], f"formulas MathJax did not typeset: {math['untypeset'][:5]}"
+    assert not math["errors"], f"MathJax errors: {math['errors'][:5]}"
+    assert not math["raw"], f"TeX left as text: {math['raw'][:5]}"
+
+
+def test_chapters_have_typeset_formulas(visits):
+    counts = {path: visits.get(path).math["count"] for path in CHAPTER_DEMOS}
+    assert all(count > 5 for count in counts.values()), counts
+
+
+@pytest.mark.parametrize("path", PAGES)
+def test_every_image_loads(visits, path):
+    visit = visits.get(path)
+    assert not visit.broken_images, visit.broken_images
+
+
+@pytest.mark.parametrize("path", PAGES)
+def test_no_request_leaves_localhost(visits, path):
+    visit = visits.get(path)
+    assert visit.external == [], f"requests to other hosts (blocked): {visit.external[:5]}"
+
+
+@pytest.mark.parametrize("path,name", DEMO_CASES)
+def test_demo_picture_changes_with_every_control(visits, path, name):
+    demo = demo_visit(visits, path, name)
+    controls = [control.name for control in FACTORIES[name]().controls]
+    assert [move.control for move in demo.moves] == controls
+    for move in demo.moves:
+        assert move.renders[1] > move.renders[0], f"{move.control}: no redraw"
+        fraction = changed_fraction(move.before, move.after)
+        assert fraction > 0.002, f"{move.control}: only {fraction:.4%} of the picture changed"
+
+
+@pytest.mark.parametrize("path,name", DEMO_CASES)
+def test_demo_prints_rotlibs_numbers(visits, path, name):
+    """What demos.js prints after each move is what demos.py (rotlib) prints for that state."""
+    demo = demo_visit(visits, path, name)
+    python_demo = FACTORIES[name]()
+    for move in demo.moves:
+        state = {control.name: move.state[control.name] for control in python_demo.controls}
+        _, expected, _ = python_demo.scene(**state)
+        assert [row[:2] for row in move.rows] == [list(row[:2]) for row in expected], state
+        for (label, kind, shown), (_, _, value) in zip(move.rows, expected):
+            if kind == "text":
+                assert shown == value, (label, state)
+            else:
+                np.testing.assert_allclose(shown, np.asarray(value, dtype=float), atol=1e-6,
+                                           err_msg=f"{label} at {state}")
+
+
+@pytest.mark.parametrize("path,name", [case for case in DEMO_CASES if case[1] != "axes_points"])
+def test_demo_3d_view_turns_with_the_mouse(visits, path, name):
+    demo = demo_visit(visits, path, name)
+    camera_before, camera_after, before, after = demo.drag
+    assert camera_after != camera_before
+    assert changed_fraction(before, after) > 0.002
+
+
+@pytest.mark.parametrize("path,name", DEMO_CASES)
+def test_demo_is_labelled_and_prints_its_static_figure(visits, path, name):
+    demo = demo_visit(visits, path, name)
+    assert demo.unlabelled == [], f"controls without a label: {demo.unlabelled}"
+    assert len(demo.aria_label) > 40
+    assert demo.print_display == {".rot-demo-static": "block", ".rot-demo-plot": "none",
+                                  ".rot-demo-controls": "none"}
+
+
+@pytest.mark.parametrize("path", sorted(CHAPTER_DEMOS))
+def test_demos_without_javascript_show_the_static_figure(visits, path):
+    visit = Visit(path)
+    page = visits.new_page(visit, java_script_enabled=False)
+    try:
+        page.goto(visits.base_url + path, wait_until="load")
+        figures = page.locator("figure.rot-demo")
+        assert figures.count() == len(CHAPTER_DEMOS[path])
+        for n in range(figures.count()):
+            figure = figures.nth(n)
+            image = figure.locator("img.rot-demo-static")
+            assert image.is_visible()
+            assert image.evaluate("img => img.complete && img.naturalWidth > 0")
+            assert not figure.locator(".rot-demo-controls").is_visible()
+            assert "(" in figure.locator(".rot-demo-values").inner_text()  # the starting values
+    finally:
+        page.context.close()
+
+
+def test_search_finds_gimbal_and_leads_to_the_gimbal_lock_chapter(visits):
+    visit = Visit("search.html")
+    page = visits.new_page(visit)
+    try:
+        page.goto(visits.base_url + "search.html?q=gimbal", wait_until="load")
+        results = page.locator("#search-results a")
+        results.first.wait_for(timeout=20_000)
+        hrefs = [results.nth(k).get_attribute("href") for k in range(results.count())]
+        target = [k for k, href in enumerate(hrefs) if "book/gimbal_lock.html" in href]
+        assert target, f"no result leads to the gimbal-lock chapter: {hrefs}"
+        results.nth(target[0]).click()
+        page.wait_for_load_state("load")
+        assert page.url.split("?")[0].split("#")[0].endswith("book/gimbal_lock.html")
+        assert "gimbal lock" in page.locator("h1").first.inner_text().lower()
+        assert not console_errors(visit) and visit.external == []
+    finally:
+        page.context.close()

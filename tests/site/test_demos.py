@@ -1,0 +1,219 @@
+"""book/demos.py: every demo's numbers are rotlib's, its site tables too, and it displays three ways.
+
+These run without a browser or a build; ``test_browser.py`` checks the demos
+on the built site.
+"""
+
+import base64
+import json
+import re
+
+import numpy as np
+import pytest
+
+import demos
+import rotlib as rl
+
+FACTORIES = [demos.euler_angles, demos.gimbal_lock, demos.axes_vs_points, demos.fixed_vs_body,
+             demos.axis_angle]
+
+
+def rows_by_label(rows):
+    return {label: value for label, _, value in rows}
+
+
+def random_state(demo, rng):
+    """A random state on the demo's control grids."""
+    state = {}
+    for control in demo.controls:
+        if isinstance(control, demos.Slider):
+            state[control.name] = float(rng.choice(control.values))
+        else:
+            state[control.name] = str(rng.choice([value for value, _ in control.options]))
+    return state
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(5)
+
+
+@pytest.mark.parametrize("seq", rl.EULER_SEQUENCES)
+def test_euler_scene_is_rotlib_and_stages_end_at_it(seq, rng):
+    demo = demos.euler_angles()
+    angles = rng.choice(demo.controls[1].values, 3)
+    _, rows, _ = demo.scene(seq=seq, first=angles[0], second=angles[1], third=angles[2])
+    expected = rl.euler_to_matrix(angles, seq, degrees=True)
+    (matrix,) = [value for _, kind, value in rows if kind == "matrix"]
+    np.testing.assert_allclose(matrix, expected, atol=1e-15)
+    stages = demos.euler_stages(seq, angles)
+    np.testing.assert_allclose(stages[-1], expected, atol=1e-14)
+    # Each turn, written in the reference frame, leaves its axis where it was: an axis of
+    # the frame before it (body axes) or of the reference frame (fixed axes).
+    for k, letter in enumerate(seq):
+        a = "xyz".index(letter.lower())
+        turn = stages[k + 1] @ stages[k].T
+        axis = stages[k][:, a] if seq.isupper() else np.eye(3)[a]
+        np.testing.assert_allclose(turn @ axis, axis, atol=1e-14)
+
+
+def test_euler_descriptions_read_the_product_in_the_right_order():
+    assert demos.describe_sequence("ZYX") == ("about the body axes Z, then Y′, then X″",
+                                              "R_Z(θ₁) R_Y(θ₂) R_X(θ₃)")
+    # Fixed axes pre-multiply: the first turn stands on the right (Craig eq. 2.63).
+    assert demos.describe_sequence("xyz") == ("about fixed x, then fixed y, then fixed z",
+                                              "R_Z(θ₃) R_Y(θ₂) R_X(θ₁)")
+
+
+def test_gimbal_scene_at_the_lock(rng):
+    demo = demos.gimbal_lock()
+    _, rows, summary = demo.scene(alpha=10, beta=90, gamma=40)
+    values = rows_by_label(rows)
+    assert values["angle between the 1st and 3rd axes"] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(values["rotlib recovers α, β, γ"], [0, 90, 30], atol=1e-12)
+    np.testing.assert_allclose(values["γ − α and γ + α"], [30, 50])
+    assert values["gimbal lock (rotlib.is_gimbal_locked)"] == "yes"
+    assert "gimbal lock" in summary
+    _, rows, _ = demo.scene(alpha=10, beta=89, gamma=40)
+    values = rows_by_label(rows)
+    assert values["angle between the 1st and 3rd axes"] == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(values["rotlib recovers α, β, γ"], [10, 89, 40], atol=1e-9)
+    assert values["gimbal lock (rotlib.is_gimbal_locked)"] == "no"
+
+
+def test_gimbal_table_holds_rotlibs_answer_for_every_triple(rng):
+    demo = demos.gimbal_lock()
+    tables = demo.site_data()["tables"]
+    alpha, beta, gamma = demo.controls
+    locked_beta = {beta.index(90), beta.index(-90)}
+    # Every triple at β = ±90° is stored, and only those (rotlib returns other triples unchanged).
+    assert {int(key.split(",")[1]) for key in tables["recovered"]} == locked_beta
+    assert len(tables["recovered"]) == 2 * alpha.values.size * gamma.values.size
+    for _ in range(300):
+        i, j, k = (rng.integers(c.values.size) for c in demo.controls)
+        angles = [alpha.values[i], beta.values[j], gamma.values[k]]
+        R = rl.euler_to_matrix(angles, "ZYX", degrees=True)
+        stored = tables["recovered"].get(f"{i},{j},{k}")
+        shown = stored[:3] if stored else angles
+        np.testing.assert_allclose(shown, rl.matrix_to_euler(R, "ZYX", degrees=True), atol=1e-9)
+        assert (stored[3] if stored else False) == bool(rl.is_gimbal_locked(R, "ZYX"))
+        np.testing.assert_allclose(np.array(tables["z"][i]) @ tables["y"][j] @ tables["x"][k], R,
+                                   atol=1e-8)
+
+
+def test_axes_vs_points_is_the_notes_45_degree_example():
+    _, rows, _ = demos.axes_vs_points().scene()
+    values = rows_by_label(rows)
+    np.testing.assert_allclose(values["p_B = [T_z](45°) p_A"], [3.536, 0.707, 0], atol=5e-4)
+    np.testing.assert_allclose(values["p′ = R_Z(45°) p_A"], [-0.707, 3.536, 0], atol=5e-4)
+    # The sign rule: turning the axes by θ is turning the point by -θ.
+    np.testing.assert_allclose(values["R_Z(-45°) p_A (= p_B)"], values["p_B = [T_z](45°) p_A"],
+                               atol=1e-15)
+
+
+def test_fixed_vs_body_is_figure_3_9():
+    _, rows, _ = demos.fixed_vs_body().scene()
+    values = rows_by_label(rows)
+    np.testing.assert_array_equal(values["about the fixed axes: R₂R₁ ="],
+                                  [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+    np.testing.assert_array_equal(values["about the body axes: R₁R₂ ="],
+                                  [[0, -1, 0], [0, 0, -1], [1, 0, 0]])
+    assert values["the same orientation?"] == "no"
+    _, rows, _ = demos.fixed_vs_body().scene(first_axis="z", first=30, second_axis="z", second=60)
+    assert rows_by_label(rows)["the same orientation?"] == "yes"
+
+
+@pytest.mark.parametrize("axis", sorted(demos.AXIS_PRESETS))
+def test_axis_angle_scene_is_rodrigues(axis, rng):
+    theta = float(rng.choice(demos.axis_angle().controls[1].values))
+    _, rows, _ = demos.axis_angle(axis, theta).scene()
+    values = rows_by_label(rows)
+    k = np.array(demos.AXIS_PRESETS[axis][1], dtype=float)
+    k /= np.linalg.norm(k)
+    R = values["R = I + sin θ [k̂] + (1 − cos θ) [k̂]² ="]
+    np.testing.assert_allclose(R, rl.axis_angle_to_matrix(k, theta, degrees=True), atol=1e-15)
+    np.testing.assert_allclose(values["R k̂ (= k̂: the axis does not move)"], k, atol=1e-14)
+    half_trace, cosine = values["(trace R − 1) / 2 = cos θ"]
+    assert half_trace == pytest.approx(cosine, abs=1e-14)
+
+
+@pytest.mark.parametrize("factory", FACTORIES, ids=lambda f: f.__name__)
+def test_site_tables_are_rotlib_on_the_grid(factory, rng):
+    demo = factory()
+    tables = demo.site_data()["tables"]
+    if "turns" in tables:
+        slider = next(c for c in demo.controls if isinstance(c, demos.Slider))
+        for axis, table in tables["turns"].items():
+            np.testing.assert_allclose(table, demos.ELEMENTARY[axis](slider.values, degrees=True),
+                                       atol=1e-9)
+    if "axes" in tables:
+        theta = demo.controls[1].values
+        for name, entry in tables["axes"].items():
+            k = np.array(entry["axis"])
+            np.testing.assert_allclose(entry["matrices"],
+                                       rl.axis_angle_to_matrix(np.broadcast_to(k, (theta.size, 3)),
+                                                               theta, degrees=True), atol=1e-9)
+            assert abs(np.dot(entry["start"], k)) < 1e-9
+    if "passive" in tables:
+        theta = demo.controls[0].values
+        np.testing.assert_allclose(tables["passive"], rl.passive_z(theta, degrees=True), atol=1e-9)
+        np.testing.assert_allclose(tables["planar"], rl.rot_2d(theta, degrees=True), atol=1e-9)
+
+
+@pytest.mark.parametrize("factory", FACTORIES, ids=lambda f: f.__name__)
+def test_displays_as_widget_html_and_static_figure(factory):
+    demo = factory()
+    bundle = demo._repr_mimebundle_()
+    assert set(bundle) == {"application/vnd.jupyter.widget-view+json", "text/html", "text/plain"}
+    page = bundle["text/html"]
+    assert page.startswith(f'<figure class="rot-demo" data-demo="{demo.name}"')
+    data = re.search(r'<script type="application/json" class="rot-demo-data">(.*?)</script>',
+                     page, re.DOTALL).group(1)
+    assert json.loads(data.replace("<\\/", "</")) == json.loads(json.dumps(demo.site_data()))
+    image = re.search(r'<img class="rot-demo-static" alt="([^"]{60,})" src="data:image/png;base64,'
+                      r'([A-Za-z0-9+/=]+)">', page)
+    assert image and base64.b64decode(image.group(2)).startswith(b"\x89PNG")
+    # The interactive parts stay hidden until demos.js starts them.
+    assert '<div class="rot-demo-controls" hidden>' in page
+    assert '<div class="rot-demo-plot" role="img" hidden>' in page
+
+
+@pytest.mark.parametrize("factory", FACTORIES, ids=lambda f: f.__name__)
+def test_live_widget_recomputes_when_a_control_moves(factory, rng):
+    demo = factory()
+    box = demo.widget()
+    controls = box.children[1].children
+    values = box.children[2].children[1]
+    shown = values.value
+    state = random_state(demo, rng)
+    while state == demo.initial:
+        state = random_state(demo, rng)
+    for control, w in zip(demo.controls, controls):
+        w.value = type(w.value)(state[control.name])
+    assert values.value != shown
+    assert values.value == demos.rows_html(demo.scene(**state)[1])
+
+
+def test_value_formats_match_demos_js():
+    assert demos.format_number(-1e-17) == "0.000"
+    assert demos.format_angle(-0.04) == "0.0°"
+    assert demos.format_value("vector", [1, -2.5, 0]) == "(1.000, -2.500, 0.000)"
+    assert demos.format_value("text", "a < b") == "a &lt; b"
+    assert demos.format_value("matrix", np.eye(2)) == ('<table class="rot-demo-matrix"><tr><td>1.000'
+                                                       '</td><td>0.000</td></tr><tr><td>0.000</td>'
+                                                       '<td>1.000</td></tr></table>')
+    with pytest.raises(ValueError, match="kind"):
+        demos.format_value("colour", 1)
+
+
+def test_bad_controls_and_states_are_refused():
+    with pytest.raises(ValueError, match="'theta'.*not on the grid"):
+        demos.Slider("theta", "θ", -180, 180, 5, 7)
+    with pytest.raises(ValueError, match="does not divide"):
+        demos.Slider("theta", "θ", 0, 10, 3, 0)
+    with pytest.raises(ValueError, match="'axis'.*not one of"):
+        demos.axis_angle(axis="w")
+    with pytest.raises(ValueError, match="unknown control"):
+        demos.axes_vs_points().scene(phi=10)
+    with pytest.raises(ValueError, match="'beta'.*not on the grid"):
+        demos.gimbal_lock().scene(beta=89.5)

@@ -1,0 +1,227 @@
+"""A reader's visit of one built page in Chromium, recorded for the browser tests.
+
+Each page is loaded once per session (``Visits.get``): everything the tests
+check is recorded while the page is open (console messages, requests, the
+state of MathJax and of the images, and each demo moved control by control),
+then the page is closed, so that WebGL contexts do not pile up.
+"""
+
+import io
+import re
+from dataclasses import dataclass, field
+
+from PIL import Image, ImageChops
+
+#: Where a page may load from: the test server, and what the page makes itself.
+LOCAL = re.compile(r"^(http://127\.0\.0\.1:\d+/|data:|blob:|about:)")
+
+# Formulas MathJax left alone, its errors, and TeX still showing as text (outside code).
+MATH_STATUS = r"""() => {
+  const main = document.querySelector("main") || document.body;
+  const formulas = [...main.querySelectorAll(".math")];
+  const skip = "pre, code, script, style, textarea, mjx-container, .rot-demo-data";
+  const walker = document.createTreeWalker(main, NodeFilter.SHOW_TEXT,
+    { acceptNode: (n) => (n.parentElement.closest(skip) ? NodeFilter.FILTER_REJECT : NodeFilter.FILTER_ACCEPT) });
+  const raw = [];
+  while (walker.nextNode()) {
+    const text = walker.currentNode.textContent;
+    if (/\$\$|\\begin\{|\\\(|\\\[/.test(text)) raw.push(text.trim().slice(0, 80));
+  }
+  return {
+    count: formulas.length,
+    untypeset: formulas.filter((el) => !el.querySelector("mjx-container")).map((el) => el.textContent.slice(0, 80)),
+    errors: [...document.querySelectorAll("mjx-merror, [data-mjx-error]")]
+      .map((el) => el.getAttribute("data-mjx-error") || el.textContent.slice(0, 80)),
+    raw: raw,
+  };
+}"""
+
+BROKEN_IMAGES = """() => [...document.images]
+  .filter((img) => !(img.complete && img.naturalWidth > 0)).map((img) => img.src.slice(0, 100))"""
+
+# After a demo's last redraw: plotly's promise, then two frames so that WebGL has painted.
+DRAWN = """(demo) => Promise.resolve(demo.rotDemo && demo.rotDemo.drawn)
+  .then(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))))"""
+
+CONTROLS_WITHOUT_LABEL = """(demo) => [...demo.querySelectorAll(".rot-demo-controls input, .rot-demo-controls select")]
+  .filter((input) => !demo.querySelector(`label[for="${input.id}"]`)?.textContent.trim()).map((input) => input.name)"""
+
+CAMERA = "(plot) => JSON.stringify(plot._fullLayout.scene.camera)"
+
+DISPLAY = "(el) => getComputedStyle(el).display"
+
+
+def _stem(path):
+    """A file-name stem for a page: ``book/so3.html`` -> ``book_so3``."""
+    return path.replace("/", "_").removesuffix(".html")
+
+
+def changed_fraction(png_a, png_b):
+    """Fraction of the pixels that differ between two screenshots of the same size."""
+    a, b = (Image.open(io.BytesIO(png)).convert("RGB") for png in (png_a, png_b))
+    if a.size != b.size:
+        return 1.0
+    difference = ImageChops.difference(a, b).convert("L").point(lambda v: 255 if v > 16 else 0)
+    return difference.histogram()[255] / (a.size[0] * a.size[1])
+
+
+@dataclass
+class Move:
+    """One control moved as a reader would, and what the demo showed before and after."""
+
+    control: str
+    kind: str
+    before: bytes
+    after: bytes
+    renders: tuple
+    state: dict
+    rows: list
+
+
+@dataclass
+class DemoVisit:
+    name: str
+    aria_label: str
+    unlabelled: list
+    moves: list = field(default_factory=list)
+    drag: tuple = None          # (camera before, camera after, PNG before, PNG after), 3-D only
+    print_display: dict = None  # element -> CSS display when printing
+
+
+@dataclass
+class Visit:
+    page: str
+    console: list = field(default_factory=list)    # (type, text, url)
+    external: list = field(default_factory=list)   # requests to another host (aborted)
+    failed: list = field(default_factory=list)     # (status, url) of answers >= 400
+    math: dict = None
+    broken_images: list = field(default_factory=list)
+    images: int = 0
+    demos: list = field(default_factory=list)
+    screenshot: bytes = b""
+
+
+class Visits:
+    """Page visits in one browser, each made once and kept for the tests that read it.
+
+    Parameters
+    ----------
+    browser : playwright.sync_api.Browser
+    base_url : str
+        The site's root, ``http://127.0.0.1:<port>/``.
+    artifacts : pathlib.Path
+        Where the demos' before/after screenshots are written.
+    """
+
+    def __init__(self, browser, base_url, artifacts):
+        self.browser, self.base_url, self.artifacts = browser, base_url, artifacts
+        self._visits = {}
+
+    def new_page(self, visit, **context_options):
+        """A page in a fresh context that records into ``visit`` and blocks other hosts."""
+        context = self.browser.new_context(viewport={"width": 1280, "height": 900},
+                                           **context_options)
+
+        def route(route):
+            if LOCAL.match(route.request.url):
+                route.continue_()
+            else:
+                visit.external.append(route.request.url)
+                route.abort()
+
+        context.route("**/*", route)
+        page = context.new_page()
+        page.on("console", lambda m: visit.console.append((m.type, m.text, m.location.get("url", ""))))
+        page.on("pageerror", lambda error: visit.console.append(("pageerror", str(error), "")))
+        page.on("response", lambda r: visit.failed.append((r.status, r.url)) if r.status >= 400 else None)
+        return page
+
+    def get(self, path):
+        """The visit of ``path`` (e.g. ``"book/so3.html"``), made on first use."""
+        if path not in self._visits:
+            self._visits[path] = self._visit(path)
+        return self._visits[path]
+
+    def recorded(self, path):
+        """The visit of ``path`` if one was completed, else None."""
+        return self._visits.get(path)
+
+    def _visit(self, path):
+        visit = Visit(path)
+        page = self.new_page(visit)
+        try:
+            page.goto(self.base_url + path, wait_until="load")
+            if page.evaluate("() => Boolean(window.MathJax && MathJax.startup)"):
+                page.evaluate("() => MathJax.startup.promise")
+            page.wait_for_function("""() => [...document.querySelectorAll("figure.rot-demo")]
+              .every((demo) => demo.dataset.renders)""", timeout=60_000)
+            visit.math = page.evaluate(MATH_STATUS)
+            visit.broken_images = page.evaluate(BROKEN_IMAGES)
+            visit.images = page.evaluate("() => document.images.length")
+            figures = page.locator("figure.rot-demo")
+            for n in range(figures.count()):
+                visit.demos.append(self._use_demo(page, figures.nth(n), path))
+            visit.screenshot = page.screenshot(full_page=True)
+        except Exception:
+            # The page as it was when the visit broke off, for whoever reads the failure.
+            self.artifacts.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=self.artifacts / f"{_stem(path)}-visit-failed.png", full_page=True)
+            raise
+        finally:
+            page.context.close()
+        return visit
+
+    def _use_demo(self, page, demo, path):
+        """Move every control of one demo, drag its view, and look at it as printed."""
+        demo.scroll_into_view_if_needed()
+        handle = demo.element_handle()
+        page.evaluate(DRAWN, handle)
+        plot = demo.locator(".rot-demo-plot")
+        record = DemoVisit(name=demo.get_attribute("data-demo"),
+                           aria_label=plot.get_attribute("aria-label") or "",
+                           unlabelled=page.evaluate(CONTROLS_WITHOUT_LABEL, handle))
+        stem = f"{_stem(path)}-{record.name}"
+        controls = demo.locator(".rot-demo-controls input, .rot-demo-controls select")
+        for k in range(controls.count()):
+            control = controls.nth(k)
+            before = plot.screenshot()
+            renders = int(demo.get_attribute("data-renders"))
+            if control.evaluate("el => el.tagName") == "SELECT":
+                kind = "choice"
+                count = control.locator("option").count()
+                control.select_option(index=(control.evaluate("el => el.selectedIndex") + 1) % count)
+            else:
+                kind = "slider"
+                value, top, step = control.evaluate("el => [el.valueAsNumber, Number(el.max), Number(el.step)]")
+                control.focus()
+                for _ in range(4):
+                    control.press("ArrowRight" if value + 4 * step <= top else "ArrowLeft")
+            page.wait_for_function("([demo, n]) => Number(demo.dataset.renders) > n", arg=[handle, renders])
+            page.evaluate(DRAWN, handle)
+            after = plot.screenshot()
+            state, rows = demo.evaluate("demo => [demo.rotDemo.state, demo.rotDemo.rows]")
+            name = control.get_attribute("name")
+            record.moves.append(Move(name, kind, before, after,
+                                     (renders, int(demo.get_attribute("data-renders"))), state, rows))
+            self.artifacts.mkdir(parents=True, exist_ok=True)
+            (self.artifacts / f"{stem}-{name}-before.png").write_bytes(before)
+            (self.artifacts / f"{stem}-{name}-after.png").write_bytes(after)
+        if plot.evaluate("plot => Boolean(plot._fullLayout.scene)"):
+            camera = plot.evaluate(CAMERA)
+            before = plot.screenshot()
+            box = plot.bounding_box()
+            # The first 3-D view fills the plot or its left half.
+            x = box["x"] + box["width"] * (0.5 if plot.evaluate("p => !p._fullLayout.scene2") else 0.25)
+            y = box["y"] + box["height"] * 0.5
+            page.mouse.move(x, y)
+            page.mouse.down()
+            page.mouse.move(x + 120, y + 40, steps=8)
+            page.mouse.up()
+            page.evaluate(DRAWN, handle)
+            record.drag = (camera, plot.evaluate(CAMERA), before, plot.screenshot())
+        page.emulate_media(media="print")
+        record.print_display = {selector: demo.locator(selector).evaluate(DISPLAY)
+                                for selector in (".rot-demo-static", ".rot-demo-plot",
+                                                 ".rot-demo-controls")}
+        page.emulate_media(media="screen")
+        return record
