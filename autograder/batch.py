@@ -12,6 +12,7 @@ student recorded as an error: nothing a notebook does reaches the others.
 
 import hashlib
 import html
+import importlib
 import logging
 import multiprocessing
 import multiprocessing.connection
@@ -386,6 +387,10 @@ def _grade(course, assignment, submissions, workspace, jobs, timeout, memory_mb,
         found = [s for s in found if in_shard(s.student, shard)]
     library = prepare_library(workspace.library, course.task_modules)
     preflight(library, workspace.scratch)
+    workspace.save_settings({
+        "timeout": timeout, "memory_mb": memory_mb, "task_modules": list(course.task_modules),
+        "module_paths": sorted({str(Path(importlib.import_module(m).__file__).resolve().parent)
+                                for m in course.task_modules})})
     options = f"{digest}\0{timeout!r}\0{memory_mb!r}\0" + _files_digest(
         sorted(p for p in library.rglob("*.py")))
     pending = []

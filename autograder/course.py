@@ -23,8 +23,8 @@ from traitlets.config import Config
 
 from .testcells import TestCellError, is_test_cell, parse_test_cell
 
-__all__ = ["Course", "DEFAULT_SOURCE", "nbgrader_config", "generate", "release",
-           "source_digest", "CourseError", "reference_answers", "answered"]
+__all__ = ["Course", "DEFAULT_SOURCE", "nbgrader_config", "formgrader_config", "generate",
+           "release", "source_digest", "CourseError", "reference_answers", "answered"]
 
 #: The course's assignments: ``exercises/<id>/<id>.ipynb`` beside this package.
 DEFAULT_SOURCE = Path(__file__).resolve().parent.parent / "exercises"
@@ -151,6 +151,33 @@ def nbgrader_config(root, **grading):
     if "lock_file" in grading:
         c.LockedGetGrades.lock_file = grading["lock_file"]
     return c
+
+
+def formgrader_config(config, config_file):
+    """Fill ``config`` (a workspace's ``nbgrader_config.py``) with the grader's settings.
+
+    Parameters
+    ----------
+    config : traitlets.config.Config
+        What ``get_config()`` returns in the config file.
+    config_file : str
+        The config file's ``__file__``: the workspace is its folder.
+    """
+    from .workspace import Workspace
+    workspace = Workspace(Path(config_file).parent)
+    settings = workspace.settings()
+    for folder in settings.get("module_paths", []):
+        if folder not in sys.path:
+            sys.path.append(folder)
+    grading = {}
+    if settings and workspace.library.is_dir():
+        for name in settings.get("task_modules", []):
+            importlib.import_module(name)
+        grading = dict(timeout=float(settings["timeout"]), memory_mb=int(settings["memory_mb"]),
+                       library=str(workspace.library), scratch=str(workspace.scratch),
+                       task_modules=list(settings.get("task_modules", [])),
+                       lock_file=str(workspace.lock_file))
+    config.merge(nbgrader_config(workspace.root, **grading))
 
 
 def _quiet(converter):

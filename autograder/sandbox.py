@@ -217,6 +217,9 @@ def _set_limits(limits, cpu_seconds, channel_fd):
     """``preexec_fn``: the channel on fd 3 and the resource limits (inherited by bwrap's child)."""
     def apply():
         os.dup2(channel_fd, 3)
+        # The worker ignores Ctrl-C (the command handles it); the student's process must not,
+        # or the per-cell timeout could not interrupt it.
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
         memory = limits.memory_mb * 2**20
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
         resource.setrlimit(resource.RLIMIT_CPU, (cpu_seconds, cpu_seconds + 5))

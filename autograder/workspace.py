@@ -4,7 +4,7 @@ Layout, below the workspace root::
 
     gradebook.db  source/  release/  submitted/  autograded/  feedback/
     grades.csv                       one row per student and notebook
-    nbgrader_config.py               lets formgrader open this folder
+    nbgrader_config.py               formgrader's view of this folder (same settings)
     .autograder/results/<assignment>/<student>.json   one record per finished student
     .autograder/library/  scratch/  staging/  gradebook.lock  grader.log
 
@@ -27,11 +27,12 @@ class WorkspaceBusy(RuntimeError):
 
 _FORMGRADER_CONFIG = '''\
 # Written by `python -m autograder grade`.  Start Jupyter from this folder to
-# open its gradebook in nbgrader's formgrader (manual grading, comments).
-# Grade with `python -m autograder grade`, not formgrader's autograde button:
-# that one runs nbgrader's own Execute, in the instructor's kernel.
-c = get_config()  # noqa: F821
-c.CourseDirectory.root = {root!r}
+# open its gradebook in nbgrader's formgrader (manual grading, comments).  Its
+# settings are the grader's: formgrader's autograde and feedback buttons run
+# the same sandboxed steps as `python -m autograder grade`.
+from autograder.course import formgrader_config
+
+formgrader_config(get_config(), __file__)  # noqa: F821
 '''
 
 
@@ -54,7 +55,7 @@ class Workspace:
             folder.mkdir(parents=True, exist_ok=True)
         config = self.root / "nbgrader_config.py"
         if not config.exists():
-            config.write_text(_FORMGRADER_CONFIG.format(root=str(self.root)))
+            config.write_text(_FORMGRADER_CONFIG)
         return self
 
     @contextlib.contextmanager
@@ -91,6 +92,14 @@ class Workspace:
             return json.loads(path.read_text())
         except (OSError, ValueError):
             return None
+
+    def settings(self):
+        """The grading settings of the last ``grade`` run (``{}`` before the first)."""
+        record = self._read(self.state / "settings.json")
+        return record if isinstance(record, dict) else {}
+
+    def save_settings(self, settings):
+        self._write(self.state / "settings.json", settings)
 
     def source_digest(self, assignment):
         record = self._read(self.state / "sources" / f"{assignment}.json")

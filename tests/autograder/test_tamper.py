@@ -113,3 +113,18 @@ def test_a_killed_run_resumes_and_manual_grades_are_kept(graded, fixture_course,
     assert again[("correct", "fx_rot")]["score"] == "6"
     assert {k: v for k, v in again.items() if k[0] != "correct"} == \
         {k: v for k, v in rows.items() if k[0] != "correct"}
+
+
+def test_formgrader_opens_the_workspace_with_the_graders_pipeline(graded):
+    """Formgrader reads the workspace's nbgrader_config.py: its buttons run the sandboxed steps."""
+    from traitlets.config.loader import PyFileConfigLoader
+
+    from autograder.execute import SandboxExecute
+    from autograder.sanitize import TrustCells
+    workspace, _, _ = graded
+    config = PyFileConfigLoader("nbgrader_config.py", path=str(workspace)).load_config()
+    assert config.CourseDirectory.root == str(workspace)
+    assert config.Autograde.autograde_preprocessors[0] is SandboxExecute
+    assert TrustCells in config.Autograde.sanitize_preprocessors
+    assert config.SandboxExecute.library == str(workspace / ".autograder" / "library")
+    assert config.SandboxExecute.timeout == TIMEOUT
