@@ -132,6 +132,15 @@ def _zero(workspace, assignment, student, notebooks):
         gb.db.commit()
 
 
+def _flag_in_gradebook(workspace, assignment, student, flags):
+    """Mirror the flagged status in nbgrader's own flag (formgrader's "Flagged?" column)."""
+    from nbgrader.api import Gradebook
+    with Gradebook(workspace.db_url) as gb:
+        for name, flagged in flags.items():
+            gb.find_submission_notebook(name, assignment, student).flagged = flagged
+        gb.db.commit()
+
+
 def _status(report):
     if report.grader_errors:
         return "error"
@@ -165,7 +174,7 @@ def grade_student(submission, assignment, workspace, config):
         old = workspace.root / step / submission.student / assignment
         if old.exists():
             shutil.rmtree(old)
-    statuses = {}
+    statuses, graded = {}, []
     staged = _stage(submission, assignment, workspace, statuses)
     take_reports(submission.student)
     if staged:
@@ -191,6 +200,10 @@ def grade_student(submission, assignment, workspace, config):
             except Exception as exc:
                 for name in graded:
                     statuses[name][1].append(f"no feedback page: {type(exc).__name__}: {exc}")
+    if graded:
+        with lock.held():
+            _flag_in_gradebook(workspace, assignment, submission.student,
+                               {n: statuses[n][0] == "flagged" for n in graded})
     ungraded = [n for n, (status, _) in statuses.items() if status in ("missing", "error")
                 and not (workspace.root / "autograded" / submission.student / assignment
                          / f"{n}.ipynb").exists()]

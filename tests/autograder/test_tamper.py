@@ -128,3 +128,13 @@ def test_formgrader_opens_the_workspace_with_the_graders_pipeline(graded):
     assert TrustCells in config.Autograde.sanitize_preprocessors
     assert config.SandboxExecute.library == str(workspace / ".autograder" / "library")
     assert config.SandboxExecute.timeout == TIMEOUT
+
+
+def test_flagged_notebooks_carry_nbgraders_own_flag(graded):
+    from nbgrader.api import Gradebook
+    workspace, rows, _ = graded
+    with Gradebook(f"sqlite:///{workspace / 'gradebook.db'}") as gb:
+        for (student, notebook), row in rows.items():
+            if row["status"] not in ("missing", "error"):
+                flag = gb.find_submission_notebook(notebook, "fx_rot", student).flagged
+                assert flag == (row["status"] == "flagged"), student
