@@ -9,7 +9,7 @@ VENDOR := book/_vendor/.complete
 PORT   ?= 8000
 JOBS   ?= 2
 
-.PHONY: help venv vendor jb-version site serve test test-fast chromium bench lab lab-source clean
+.PHONY: help venv vendor jb-version site serve test test-fast chromium bench bench-site lab lab-source clean
 
 help:
 	@echo "make release    student versions of the assignments in release/ (ONLY=\"ch1_so3 ...\")"
@@ -18,6 +18,7 @@ help:
 	@echo "make serve      build, then serve it on http://127.0.0.1:$(PORT)"
 	@echo "make test       run every test (library, notebooks, book build, browser)"
 	@echo "make bench      rotlib vs scipy benchmark"
+	@echo "make bench-site page weight and time to typeset of the built site"
 	@echo "make lab        the student versions of the exercises, in JupyterLab (student/)"
 	@echo "make lab-source the exercises' source notebooks, with solutions, in JupyterLab"
 	@echo "make clean      remove the built site and generated folders"
@@ -33,7 +34,8 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 # MathJax, the ipywidgets HTML manager and RequireJS, served from the site
-# itself (fetched with `npm pack`, never committed).
+# itself (fetched with `npm pack`, never committed), and plotly.js from the
+# plotly wheel.
 $(VENDOR): book/vendor.py | $(STAMP)
 	$(BIN)/python book/vendor.py
 
@@ -68,6 +70,10 @@ test-fast: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_rotlib.py
+
+# Page weight and times to typeset and to draw the demos, page by page.
+bench-site: site chromium
+	$(BIN)/python benchmarks/bench_site.py
 
 # The student versions of the assignments (no solutions, no hidden tests) in
 # student/, opened in JupyterLab.  An assignment already in student/ is never

@@ -459,12 +459,26 @@
       { attributes: true, attributeFilter: ["data-theme"] });
   }
 
+  // plotly.js (4.8 MB) is loaded here, asynchronously, rather than as a deferred script of the
+  // page: a deferred script would hold back DOMContentLoaded, and MathJax's typesetting with it.
+  const PLOTLY = new URL("plotly/plotly.min.js", document.currentScript.src).href;
+
+  function loadPlotly() {
+    return new Promise((resolve, reject) => {
+      const script = document.createElement("script");
+      script.src = PLOTLY;
+      script.async = true;
+      script.onload = resolve;
+      script.onerror = () => reject(new Error(`could not load ${PLOTLY}`));
+      document.head.appendChild(script);
+    });
+  }
+
   function startAll() {
-    if (!window.Plotly) {
-      console.error("demos.js: plotly.js is not loaded; the demos stay static");
-      return;
-    }
-    document.querySelectorAll("figure.rot-demo").forEach(start);
+    const figures = document.querySelectorAll("figure.rot-demo");
+    if (!figures.length) return;
+    loadPlotly().then(() => figures.forEach(start))
+      .catch((error) => console.error(`demos.js: ${error.message}; the demos stay static`));
   }
 
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", startAll);
