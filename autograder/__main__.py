@@ -44,7 +44,8 @@ def _shard(text):
 
 
 def _parser():
-    parser = argparse.ArgumentParser(prog="python -m autograder", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m autograder",
+                                     description=__doc__.split("\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
 
     def course_options(sub):
@@ -57,7 +58,8 @@ def _parser():
     sub = commands.add_parser("release", help="write the student versions of the assignments")
     sub.add_argument("assignments", nargs="*", metavar="ASSIGNMENT",
                      help="assignment ids (default: all)")
-    sub.add_argument("--out", type=Path, required=True, help="folder for <assignment>/<notebook>.ipynb")
+    sub.add_argument("--out", type=Path, required=True,
+                     help="folder for <assignment>/<notebook>.ipynb")
     course_options(sub)
 
     sub = commands.add_parser("grade", help="grade a folder or zip of submissions")

@@ -48,7 +48,9 @@ def _to_output(data):
             return nbformat.v4.new_output("error", ename=data["ename"], evalue=data["evalue"],
                                           traceback=data["traceback"])
         if kind in ("display_data", "execute_result"):
-            extra = {"execution_count": data.get("execution_count")} if kind == "execute_result" else {}
+            extra = {}
+            if kind == "execute_result":
+                extra["execution_count"] = data.get("execution_count")
             return nbformat.v4.new_output(kind, data=data["data"], **extra)
     except (KeyError, TypeError, ValueError, nbformat.ValidationError):
         return None
@@ -92,11 +94,13 @@ class SandboxExecute(NbGraderPreprocessor):
             if is_test_cell(cell):
                 grade_id = cell.metadata["nbgrader"]["grade_id"]
                 probes = parse_test_cell(cell.source, grade_id)
-                cases = [make_cases(get_task(p.task), seed_for(p.task, salt=student)) for p in probes]
+                cases = [make_cases(get_task(p.task), seed_for(p.task, salt=student))
+                         for p in probes]
                 tests[position] = (probes, cases)
                 probes_at += [(position, p) for p in probes]
                 plan_cells.append({"index": position, "kind": "test", "probes": [
-                    {"task": p.task, "args": list(p.args), "cases": c} for p, c in zip(probes, cases)]})
+                    {"task": p.task, "args": list(p.args), "cases": c}
+                    for p, c in zip(probes, cases, strict=True)]})
             else:
                 code.append((position, cell.source, not _is_locked(cell)))
                 plan_cells.append({"index": position, "kind": "code", "source": cell.source})
@@ -156,7 +160,8 @@ class SandboxExecute(NbGraderPreprocessor):
             elif event["event"] == "answers" and cell and cell["kind"] == "test":
                 key = (cell["index"], event.get("probe"))
                 if key in answers:
-                    add_finding(student, notebook, f"test cell {cell['index'] + 1} was answered twice")
+                    add_finding(student, notebook,
+                                f"test cell {cell['index'] + 1} was answered twice")
                 else:
                     answers[key] = event.get("answers")
             elif event["event"] == "tamper":
@@ -173,7 +178,7 @@ class SandboxExecute(NbGraderPreprocessor):
     def _verdict_outputs(self, cell, probes, cases, answers, position, why, report):
         points = float(cell.metadata["nbgrader"]["points"])
         fractions, lines = [], []
-        for number, (probe, probe_cases) in enumerate(zip(probes, cases)):
+        for number, (probe, probe_cases) in enumerate(zip(probes, cases, strict=True)):
             task = get_task(probe.task)
             received = answers.get((position, number))
             if received is None:
@@ -196,4 +201,5 @@ class SandboxExecute(NbGraderPreprocessor):
                 "error", ename="CheckFailed", evalue=f"0 of {points:g} points",
                 traceback=[f"CheckFailed: 0 of {points:g} points"])]
         return [stdout, nbformat.v4.new_output(
-            "execute_result", data={"text/plain": repr(earned)}, execution_count=cell.execution_count)]
+            "execute_result", data={"text/plain": repr(earned)},
+            execution_count=cell.execution_count)]

@@ -14,7 +14,7 @@ __all__ = ["GradebookLock", "gradebook_lock"]
 
 
 class GradebookLock:
-    """A re-entrant ``flock`` on a file, opened per process (a forked descriptor would be shared)."""
+    """A re-entrant ``flock`` on a file, opened per process (forked descriptors share locks)."""
 
     def __init__(self, path):
         self.path = str(path)

@@ -78,7 +78,8 @@ class Limits:
         if not self.cell_timeout > 0:
             raise ValueError(f"cell_timeout must be positive; got {self.cell_timeout!r}")
         if not (isinstance(self.memory_mb, int) and self.memory_mb >= 256):
-            raise ValueError(f"memory_mb must be an integer of at least 256; got {self.memory_mb!r}")
+            raise ValueError("memory_mb must be an integer of at least 256; "
+                             f"got {self.memory_mb!r}")
 
 
 @dataclass
@@ -426,7 +427,7 @@ def _watch(proc, reader, result, limits, channel_r, info_r, started):
                     elif event["event"] == "done":
                         result.finished = True
                 if reader.total > limits.channel_limit:
-                    result.violations.append("more data on the answer channel than any notebook sends")
+                    result.violations.append("more data than any notebook sends")
                     result.ended = "the run was stopped: too much data on the answer channel"
                     _kill(proc, child)
         if result.finished:

@@ -66,8 +66,10 @@ _FLAGGED_ATTRS = {
     "os.posix_spawn": "starts processes",
     "autograder.checks._recorder": "looks for the grader",
     "autograder.checks.set_recorder": "looks for the grader",
-    "autograder.checks.run_probe": "touches the checks", "autograder.checks._TASKS": "touches the checks",
-    "autograder.checks.get_task": "touches the checks", "autograder.checks.register": "touches the checks",
+    "autograder.checks.run_probe": "touches the checks",
+    "autograder.checks._TASKS": "touches the checks",
+    "autograder.checks.get_task": "touches the checks",
+    "autograder.checks.register": "touches the checks",
 }
 _SHELL_ALLOWED = {"run_line_magic", "magic"}
 _MAGICS_ALLOWED = {"matplotlib", "time", "timeit", "precision", "who", "whos", "pinfo",
@@ -170,7 +172,8 @@ class _Scanner(ast.NodeVisitor):
                 dotted = _dotted(base, self.names) if isinstance(base, (ast.Attribute, ast.Name,
                                                                         ast.Call)) else None
                 if dotted is not None:
-                    shown = dotted + (f".{node.attr}" if isinstance(node, ast.Attribute) else "[...]")
+                    attr = f".{node.attr}" if isinstance(node, ast.Attribute) else "[...]"
+                    shown = dotted + attr
                     self._flag(node, f"replaces {shown} (monkeypatching)")
                     return
 
@@ -179,7 +182,8 @@ class _Scanner(ast.NodeVisitor):
             self._target(target)
             if isinstance(target, ast.Name) and target.id in _module_names(self.names):
                 if self.names[target.id] in ("numpy", "rotlib", "autograder.checks.check"):
-                    self._flag(target, f"rebinds {target.id} (imported from {self.names[target.id]})")
+                    self._flag(target, f"rebinds {target.id} "
+                                       f"(imported from {self.names[target.id]})")
         self._shell_alias(node)
         self.generic_visit(node)
 
@@ -254,7 +258,7 @@ def _forbidden_refs(tree, names, forbidden):
 
 
 def _definitions(cells):
-    """``{name: [(position, node)]}``: what each top-level name of the student's cells is bound to."""
+    """``{name: [(position, node)]}``: what each top-level name of the student's cells is."""
     defs = {}
     for position, tree in cells:
         for node in tree.body:
