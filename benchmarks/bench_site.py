@@ -14,20 +14,16 @@ last lines give the heaviest page and its ratios to the lightest page.
 """
 
 import argparse
-import functools
 import gzip
 import statistics
 import sys
-import threading
-from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
-import yaml
 from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parents[1]
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+sys.path.insert(0, str(ROOT))
+from tests.site.visit import launch_chromium, serve, site_pages
 
 # Runs before the page's scripts: note when MathJax's first typeset and the demos finish.
 TIMING_HOOK = """
@@ -54,17 +50,6 @@ READ_TIMES = """() => ({
   typeset: window.__typesetDone ?? null,
   demos: document.querySelector("figure.rot-demo") ? window.__demosDone ?? null : null,
 })"""
-
-
-class _QuietHandler(SimpleHTTPRequestHandler):
-    def log_message(self, format, *args):
-        pass
-
-
-def toc_pages():
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]] + [c["file"] for part in toc["parts"] for c in part["chapters"]]
-    return [f"{file}.html" for file in files]
 
 
 def measure(browser, url):
@@ -94,15 +79,10 @@ def main():
     args = parser.parse_args()
     if not (args.site / "index.html").is_file():
         sys.exit(f"error: no built site at {args.site}: run `make site` first")
-    server = ThreadingHTTPServer(("127.0.0.1", 0),
-                                 functools.partial(_QuietHandler, directory=str(args.site)))
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{server.server_port}/"
     rows = []
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                             args=CHROMIUM_ARGS)
-        for path in toc_pages():
+    with serve(args.site) as base, sync_playwright() as playwright:
+        browser = launch_chromium(playwright)
+        for path in site_pages():
             runs = [measure(browser, base + path) for _ in range(args.repeat)]
             sizes = runs[0][0]
             plotly = sum(raw for address, raw, _ in sizes if "plotly" in address)
@@ -111,7 +91,6 @@ def main():
             rows.append((path, len(sizes), sum(s[1] for s in sizes), sum(s[2] for s in sizes),
                          plotly, median))
         browser.close()
-    server.shutdown()
 
     def ms(value):
         return f"{value:8.0f}" if value is not None else "       -"

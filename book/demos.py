@@ -30,11 +30,11 @@ import io
 import json
 from dataclasses import dataclass
 
+import figures
 import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 
-import figures
 import rotlib as rl
 
 __all__ = ["Choice", "Demo", "Slider", "axes_vs_points", "axis_angle", "euler_angles",
@@ -617,8 +617,9 @@ def _fixed_body_scene(first_axis, first, second_axis, second):
                        "arcs": [first_arc, second_arc]})
     # Grid angles are 5° apart: two different products differ by far more than 1e-6.
     same = bool(np.allclose(fixed, body, rtol=0, atol=1e-6))
-    rows = [("the two turns", "text", f"R₁ = R_{first_axis.upper()}({_g(first)}°), "
-                                      f"then R₂ = R_{second_axis.upper()}({_g(second)}°)"),
+    turns = (f"R₁ = R_{first_axis.upper()}({_g(first)}°), "
+             f"then R₂ = R_{second_axis.upper()}({_g(second)}°)")
+    rows = [("the two turns", "text", turns),
             ("about the fixed axes: R₂R₁ =", "matrix", fixed),
             ("about the body axes: R₁R₂ =", "matrix", body),
             ("the same orientation?", "text", "yes" if same else "no")]

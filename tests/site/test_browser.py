@@ -5,27 +5,14 @@ that visit; failing tests leave a screenshot in ``tests/artifacts/``.
 """
 
 import re
-from pathlib import Path
-
-import numpy as np
-import pytest
-import yaml
 
 import demos
+import numpy as np
+import pytest
 
-from .visit import Visit, changed_fraction
+from .visit import Visit, changed_fraction, site_pages
 
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def toc_pages():
-    """Every page of ``_toc.yml`` as built (``book/so3.html``, ...), in reading order."""
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]] + [chapter["file"] for part in toc["parts"] for chapter in part["chapters"]]
-    return [f"{file}.html" for file in files]
-
-
-PAGES = toc_pages()
+PAGES = site_pages()
 # The demos each chapter shows (book/demos.py), by the name demos.js knows them by.
 CHAPTER_DEMOS = {
     "book/axes_vs_points.html": ["axes_points"],

@@ -8,10 +8,10 @@ import base64
 import json
 import re
 
+import demos
 import numpy as np
 import pytest
 
-import demos
 import rotlib as rl
 
 FACTORIES = [demos.euler_angles, demos.gimbal_lock, demos.axes_vs_points, demos.fixed_vs_body,
@@ -148,7 +148,7 @@ def test_site_tables_are_rotlib_on_the_grid(factory, rng):
                                        atol=1e-9)
     if "axes" in tables:
         theta = demo.controls[1].values
-        for name, entry in tables["axes"].items():
+        for entry in tables["axes"].values():
             k = np.array(entry["axis"])
             np.testing.assert_allclose(entry["matrices"],
                                        rl.axis_angle_to_matrix(np.broadcast_to(k, (theta.size, 3)),

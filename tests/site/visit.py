@@ -1,16 +1,30 @@
-"""A reader's visit of one built page in Chromium, recorded for the browser tests.
+"""The built site in Chromium: serving it, launching the browser, and a reader's visit.
 
-Each page is loaded once per session (``Visits.get``): everything the tests
-check is recorded while the page is open (console messages, requests, the
-state of MathJax and of the images, and each demo moved control by control),
-then the page is closed, so that WebGL contexts do not pile up.
+Used by the browser tests (``conftest.py``, ``test_browser.py``) and by
+``benchmarks/bench_site.py``.  Each page is visited once per session
+(``Visits.get``): everything the tests check is recorded while the page is
+open (console messages, requests, the state of MathJax and of the images,
+and each demo moved control by control), then the page is closed, so that
+WebGL contexts do not pile up.
 """
 
+import functools
 import io
 import re
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
 
 from PIL import Image, ImageChops
+
+from tests.book.test_site import PAGES as BOOK_PAGES
+
+#: Debian's Chromium (never Playwright's own browser download), headless, offline.
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 #: Where a page may load from: the test server, and what the page makes itself.
 LOCAL = re.compile(r"^(http://127\.0\.0\.1:\d+/|data:|blob:|about:)")
@@ -49,6 +63,36 @@ CONTROLS_WITHOUT_LABEL = """(demo) => [...demo.querySelectorAll(".rot-demo-contr
 CAMERA = "(plot) => JSON.stringify(plot._fullLayout.scene.camera)"
 
 DISPLAY = "(el) => getComputedStyle(el).display"
+
+
+def site_pages():
+    """Every page of ``_toc.yml`` as built (``book/so3.html``, ...), in reading order."""
+    return [f"{page}.html" for page in BOOK_PAGES]
+
+
+def launch_chromium(playwright):
+    """Headless Debian Chromium from a running ``sync_playwright()``."""
+    return playwright.chromium.launch(executable_path=str(CHROMIUM), headless=True,
+                                      args=CHROMIUM_ARGS)
+
+
+class _QuietHandler(SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # one line per request would drown the output
+        pass
+
+
+@contextmanager
+def serve(directory):
+    """Serve ``directory`` on 127.0.0.1 (a free port) in a thread; yield its root URL."""
+    server = ThreadingHTTPServer(("127.0.0.1", 0),
+                                 functools.partial(_QuietHandler, directory=str(directory)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_port}/"
+    finally:
+        server.shutdown()
+        thread.join()
 
 
 def _stem(path):
