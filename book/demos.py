@@ -21,7 +21,9 @@ tables its JavaScript twin needs; ``tests/demos`` checks both against rotlib,
 and ``tests/site`` checks in a browser that the site's numbers are the same.
 
 A page that downloads as a notebook needs this file and ``figures.py`` next
-to it (they live in the course repository's ``book/`` folder).
+to it (they live in the course repository's ``book/`` folder).  The build's
+execution cache keys on a page's own cells: after editing this file, remove
+``_build/.jupyter_cache`` so that the pages run it again.
 """
 
 import base64
