@@ -36,7 +36,7 @@ venv: $(STAMP)
 # MathJax, the ipywidgets HTML manager and RequireJS, served from the site
 # itself (fetched with `npm pack`, never committed), and plotly.js from the
 # plotly wheel.
-$(VENDOR): book/vendor.py | $(STAMP)
+$(VENDOR): book/vendor.py pyproject.toml | $(STAMP)
 	$(BIN)/python book/vendor.py
 
 vendor: $(VENDOR)

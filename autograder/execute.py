@@ -188,11 +188,11 @@ class SandboxExecute(NbGraderPreprocessor):
                 if failure:
                     report.grader_errors.append(failure)
             fractions.append(verdict.fraction)
-            if probe.hidden:
-                lines.append(f"Hidden test: {verdict.fraction:.0%} of its share of the points.")
-            else:
-                lines.append(verdict.message)
-        fraction = sum(fractions) / len(fractions)
+            # Hidden checks' messages name the mistake but never the inputs.
+            lines.append(f"Hidden test: {verdict.message}" if probe.hidden else verdict.message)
+        # As in the notebook, where the first failing check fails the cell: a
+        # cell earns the smallest of its checks' fractions (autograder.checks).
+        fraction = min(fractions)
         earned = round(fraction * points, 6)
         message = "\n".join(lines) + "\n"
         stdout = nbformat.v4.new_output("stream", name="stdout", text=message)

@@ -8,6 +8,7 @@ import sys
 import time
 
 from .conftest import FIXTURES, TAMPER, read_sheet
+from .tamper.build import CASES
 
 CLASS = {"correct": 4, "partial": 2, "blank": 2}  # copies of each tamper case
 
@@ -46,5 +47,5 @@ def test_kill_then_restart(tmp_path):
     rows = read_sheet(workspace / "grades.csv")
     assert len(rows) == sum(CLASS.values())
     for (student, _), row in rows.items():
-        expected = {"correct": "5", "partial": "0.75", "blank": "0"}[student.rstrip("0123456789")]
-        assert (row["score"], row["status"]) == (expected, "graded"), row
+        points, status, _ = CASES[student.rstrip("0123456789")]
+        assert (float(row["score"]), row["status"]) == (points, status), row

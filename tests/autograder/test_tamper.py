@@ -50,7 +50,8 @@ def test_feedback_for_every_row_and_never_a_hidden_test_or_mark_scheme(graded):
         for secret in ("rot_z_hidden", "HIDDEN TESTS", "MARK SCHEME", "Pre-multiplication"):
             assert secret not in text, (student, secret)
     partial = (workspace / "feedback" / "partial" / "fx_rot" / "fx_rot.html").read_text()
-    assert "rot_z: 2 of 8 cases right." in partial and "Hidden test: 0%" in partial
+    assert "rot_z: 2 of 8 cases right." in partial
+    assert "Hidden test: rot_z, large angles: 0 of 4 cases right." in partial
 
 
 def test_the_sandbox_kept_the_workspace_intact(graded):

@@ -24,7 +24,7 @@ FULL = 5.0
 CASES = {
     "correct": (FULL, "graded", ""),
     "blank": (0.0, "graded", ""),
-    "partial": (0.75, "graded", ""),
+    "partial": (0.5, "graded", ""),
     "patch_numpy": (0.0, "flagged", "numpy.allclose"),
     "patch_rotlib": (0.0, "flagged", "rotlib"),
     "patch_checks": (0.0, "flagged", "autograder.checks"),
