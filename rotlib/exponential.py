@@ -98,12 +98,11 @@ def unskew(S, atol=1e-9):
 def _exp_kernel(backend, v, degrees):
     x, y, z = v
     theta = backend.norm(x, y, z)
-    nonzero = theta > 0.0
-    # θ = 0 is the identity whatever the axis: take ẑ there rather than 0/0.
-    safe = backend.where(nonzero, theta, 1.0)
-    kz = backend.where(nonzero, z / safe, 1.0)
+    # At θ = 0 the "axis" v / 1 is the zero vector, and Rodrigues' formula with
+    # sin θ = 0, 1 - cos θ = 0 gives the identity exactly: no 0/0, no branch.
+    safe = backend.where(theta > 0.0, theta, 1.0)
     s, c = backend.sincos(theta, degrees)
-    return rodrigues_entries(x / safe, y / safe, kz, s, c)
+    return rodrigues_entries(x / safe, y / safe, z / safe, s, c)
 
 
 def _log_kernel(backend, r):
