@@ -52,14 +52,18 @@ site: jb-version $(VENDOR)
 serve: site
 	$(BIN)/python -m http.server --bind 127.0.0.1 --directory _build/html $(PORT)
 
+# $(call apt_install,COMMAND,PACKAGE,WHAT): install a Debian package when its
+# command is missing (CI and these machines run as root), or say what to run.
+apt_install = @command -v $(1) >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) >/dev/null; \
+	  else \
+	    echo "error: $(3) need $(2): run 'sudo apt-get install -y $(2)'"; exit 1; \
+	  fi; }
+
 # Debian's Chromium for the browser tests (never Playwright's own download).
 chromium:
-	@command -v chromium >/dev/null 2>&1 || { \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
-	  else \
-	    echo "error: the browser tests need Chromium: run 'sudo apt-get install -y chromium'"; exit 1; \
-	  fi; }
+	$(call apt_install,chromium,chromium,the browser tests)
 
 test: jb-version $(VENDOR) chromium bwrap
 	$(BIN)/python -m pytest
@@ -106,12 +110,7 @@ clean:
 .PHONY: bwrap release grade bench-grading
 
 bwrap:
-	@command -v bwrap >/dev/null 2>&1 || { \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq bubblewrap >/dev/null; \
-	  else \
-	    echo "error: grading needs bubblewrap: run 'sudo apt-get install -y bubblewrap'"; exit 1; \
-	  fi; }
+	$(call apt_install,bwrap,bubblewrap,grading and its tests)
 
 # make release [ONLY="ch1_so3 ch5_euler"] [RELEASE_DIR=release]
 RELEASE_DIR ?= release
