@@ -19,7 +19,7 @@ from pathlib import Path
 
 from PIL import Image, ImageChops
 
-from tests.book.test_site import PAGES as BOOK_PAGES
+from tests.book.pages import PAGES as BOOK_PAGES
 
 #: Debian's Chromium (never Playwright's own browser download), headless, offline.
 CHROMIUM = Path("/usr/bin/chromium")
