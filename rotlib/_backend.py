@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-__all__ = ["SCALAR", "ARRAY", "CHUNK", "evaluate"]
+__all__ = ["SCALAR", "ARRAY", "CHUNK", "evaluate", "pack_one"]
 
 
 def _sincos_degrees(x, floor, where, sincos):
@@ -146,7 +146,8 @@ ARRAY = _Array()
 CHUNK = 4096
 
 
-def _pack_one(values, shape, dtype):
+def pack_one(values, shape, dtype):
+    """One item's output components as an array of ``shape`` (or a scalar for ``()``)."""
     if shape:
         if dtype is not bool:
             values = list(map((0.0).__add__, values))  # -0.0 -> 0.0: printed results stay clean
@@ -188,11 +189,11 @@ def evaluate(kernel, inputs, out_trailing, dtype=np.float64, args=(), extra=()):
                  else [c for a, _ in inputs for c in a.ravel().tolist()])
         values = kernel(SCALAR, comps, *args)
         if not extra:
-            return _pack_one(values, out_trailing, dtype)
+            return pack_one(values, out_trailing, dtype)
         size = math.prod(out_trailing)
-        results = [_pack_one(values[:size], out_trailing, dtype)]
+        results = [pack_one(values[:size], out_trailing, dtype)]
         for shape, kind in extra:
-            results.append(_pack_one(values[size:size + math.prod(shape)], shape, kind))
+            results.append(pack_one(values[size:size + math.prod(shape)], shape, kind))
             size += math.prod(shape)
         return results
     batch = first.shape[: first.ndim - len(trailing)]

@@ -11,7 +11,7 @@ import numpy as np
 
 from ._backend import evaluate
 
-__all__ = ["as_float_array", "check_tolerance", "check_norm", "evaluate_on_unit_vectors", "index_of_first", "any_true", "all_true", "at_first", "first_value"]
+__all__ = ["as_float_array", "as_float_items", "check_tolerance", "check_norm", "evaluate_on_unit_vectors", "index_of_first", "any_true", "all_true", "at_first", "first_value"]
 
 
 def _describe(trailing):
@@ -41,6 +41,16 @@ def as_float_array(x, name, trailing=(), error=ValueError):
         If ``x`` is not numeric, has the wrong trailing shape, or contains
         NaN or inf.  The message names the argument.
     """
+    return as_float_items(x, name, trailing, error)[0]
+
+
+def as_float_items(x, name, trailing=(), error=ValueError):
+    """:func:`as_float_array`, also returning one item's entries as a list of floats.
+
+    Returns ``(array, entries)``, where ``entries`` is the row-major list of
+    the item's floats when ``x`` is a single item and None for a batch (the
+    check needs the list anyway; the single-item fast paths reuse it).
+    """
     try:
         a = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -48,7 +58,8 @@ def as_float_array(x, name, trailing=(), error=ValueError):
     k = len(trailing)
     if a.ndim < k or a.shape[a.ndim - k:] != tuple(trailing):
         raise error(f"{name} must have {_describe(trailing)}; got shape {a.shape}")
-    if a.ndim == k and a.size <= 16:
+    flat = None
+    if a.ndim == k:
         # One item: math on a short list is ~10x cheaper than np.isfinite.  A
         # finite sum proves every entry finite; otherwise look at each one.
         flat = a.ravel().tolist()
@@ -58,7 +69,7 @@ def as_float_array(x, name, trailing=(), error=ValueError):
     if not finite:
         bad = index_of_first(~np.isfinite(a))
         raise error(f"{name} contains NaN or inf (first at index {bad}): {a[bad]!r}")
-    return a
+    return a, flat
 
 
 def check_tolerance(atol, name="atol"):

@@ -35,8 +35,8 @@ import math
 
 import numpy as np
 
-from ._backend import evaluate
-from ._validate import all_true, as_float_array, check_tolerance, index_of_first
+from ._backend import SCALAR, evaluate, pack_one
+from ._validate import all_true, as_float_array, as_float_items, check_tolerance, index_of_first
 
 __all__ = [
     "NotARotationError",
@@ -351,18 +351,19 @@ def _with_so3_test(backend, r, kernel, atol, args):
 def evaluate_on_rotations(kernel, R, atol, out_trailing, args=(), dtype=np.float64, name="R"):
     """Run ``kernel(backend, r, *args)`` on rotation matrices ``R``, checked first.
 
-    The check is that of :func:`check_rotation_matrix`, computed in the same
-    pass as the kernel, so the entries are read from memory once; the
-    kernel's results are discarded if any matrix fails.
+    The check is that of :func:`check_rotation_matrix`.  For a batch it is
+    computed in the same pass as the kernel, so the entries are read from
+    memory once; the kernel's results are discarded if any matrix fails.
     """
     atol = check_tolerance(atol)
-    a = as_float_array(R, name, (3, 3), error=NotARotationError)
-    try:
-        out, ok = evaluate(_with_so3_test, [(a, (3, 3))], out_trailing, dtype,
-                           (kernel, atol, args), extra=[((), bool)])
-    except (ValueError, ZeroDivisionError):
-        # Only the math module raises (one matrix), and only on input far from SO(3).
-        ok = False
+    a, r = as_float_items(R, name, (3, 3), error=NotARotationError)
+    if r is not None:
+        # One matrix: check, then convert, on Python floats (the math module
+        # would raise on what numpy turns into NaN for a non-rotation).
+        _raise_unless_all(_so3_kernel(SCALAR, r, atol)[0], a, atol, name)
+        return pack_one(kernel(SCALAR, r, *args), out_trailing, dtype)
+    out, ok = evaluate(_with_so3_test, [(a, (3, 3))], out_trailing, dtype,
+                       (kernel, atol, args), extra=[((), bool)])
     _raise_unless_all(ok, a, atol, name)
     return out
 
