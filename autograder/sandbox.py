@@ -12,8 +12,14 @@ course, and a container engine is not available on every course machine.
 
 Limits: CPU seconds, address space (``RLIMIT_AS``, so a memory bomb is a
 ``MemoryError`` in the student's cell), file size, no core files, a wall
-time per cell (SIGINT, then SIGKILL after a grace period), and caps on the
-bytes read from the sandbox.  Whatever the student's code does, the run ends
+time per cell (SIGINT, then SIGKILL after a grace period), caps on the
+bytes read from the sandbox, and, when grading runs as root with a cgroup v1
+``pids`` hierarchy (as on the course machines and CI), a cap on the number
+of processes, so a fork bomb fails with ``BlockingIOError`` instead of
+filling the machine (``RLIMIT_NPROC`` cannot do this: it does not bind root,
+and for another user it counts all of that user's processes).
+
+Whatever the student's code does, the run ends
 and returns a :class:`RunResult`; only that student's answers are affected.
 """
 
@@ -65,6 +71,9 @@ class Limits:
         Characters of output kept per cell.
     channel_limit : int
         Bytes accepted on the answer channel per run.
+    processes : int
+        Processes (and threads) the run may have at once, where a pids
+        cgroup can be made (see the module notes).
     """
 
     cell_timeout: float = 30.0
@@ -73,6 +82,7 @@ class Limits:
     grace: float = 3.0
     output_limit: int = 100_000
     channel_limit: int = 64 * 2**20
+    processes: int = 64
 
     def __post_init__(self):
         if not self.cell_timeout > 0:
@@ -214,9 +224,41 @@ def _command(library, scratch, limits, info_fd):
             "--", sys.executable, "-I", "-B", "-c", _BOOT]
 
 
-def _set_limits(limits, cpu_seconds, channel_fd):
+_PIDS_HIERARCHY = Path("/sys/fs/cgroup/pids")
+
+
+def _pids_cgroup(token, limit):
+    """A new pids cgroup allowing ``limit`` tasks, or None where one cannot be made."""
+    if os.geteuid() != 0 or not (_PIDS_HIERARCHY / "tasks").exists():
+        return None
+    group = _PIDS_HIERARCHY / f"autograder-{token}"
+    try:
+        group.mkdir()
+        (group / "pids.max").write_text(f"{limit}\n")
+    except OSError:
+        _remove_cgroup(group)
+        return None
+    return group
+
+
+def _remove_cgroup(group):
+    """Remove a run's cgroup once its processes are gone (the PID namespace ends them)."""
+    for _ in range(100):
+        try:
+            group.rmdir()
+            return
+        except FileNotFoundError:
+            return
+        except OSError:  # busy: the last processes are still exiting
+            time.sleep(0.02)
+
+
+def _set_limits(limits, cpu_seconds, channel_fd, cgroup=None):
     """``preexec_fn``: the channel on fd 3 and the resource limits (inherited by bwrap's child)."""
     def apply():
+        if cgroup is not None:  # before exec: bwrap and everything under it is counted
+            with open(cgroup / "cgroup.procs", "w") as procs:
+                procs.write(str(os.getpid()))
         os.dup2(channel_fd, 3)
         # The worker ignores Ctrl-C (the command handles it); the student's process must not,
         # or the per-cell timeout could not interrupt it.
@@ -335,17 +377,20 @@ def run_plan(plan, *, library, scratch_root, support=None, limits=Limits()):
     scratch = _scratch(scratch_root, support, library)
     channel_r, channel_w = os.pipe()
     info_r, info_w = os.pipe()
+    cgroup = _pids_cgroup(token, limits.processes)
     started = time.monotonic()
     try:
         proc = subprocess.Popen(
             _command(library, scratch, limits, info_w), stdin=subprocess.PIPE,
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, pass_fds=(3, info_w),
-            preexec_fn=_set_limits(limits, cpu_seconds, channel_w), start_new_session=True,
-            env={"PATH": "/usr/bin:/bin"})
-    except OSError as exc:
+            preexec_fn=_set_limits(limits, cpu_seconds, channel_w, cgroup),
+            start_new_session=True, env={"PATH": "/usr/bin:/bin"})
+    except (OSError, subprocess.SubprocessError) as exc:
         for fd in (channel_r, channel_w, info_r, info_w):
             os.close(fd)
         _remove(scratch)
+        if cgroup is not None:
+            _remove_cgroup(cgroup)
         raise SandboxError(f"bubblewrap could not be started: {exc}") from None
     os.close(channel_w)
     os.close(info_w)
@@ -359,6 +404,8 @@ def run_plan(plan, *, library, scratch_root, support=None, limits=Limits()):
             proc.kill()
         proc.wait()
         _remove(scratch)
+        if cgroup is not None:
+            _remove_cgroup(cgroup)
     result.elapsed = time.monotonic() - started
     if not result.finished and not result.ended:
         result.ended = _exit_reason(proc.returncode, result)

@@ -1,6 +1,7 @@
 """What a student's process can see and do inside the sandbox."""
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -98,3 +99,31 @@ def test_a_sandbox_that_cannot_start_stops_the_command_not_the_students(library,
     monkeypatch.setattr(sandbox, "_BOOT", "import no_such_module_anywhere")
     with pytest.raises(SandboxError, match="no_such_module_anywhere"):
         sandbox.preflight(library, tmp_path)
+
+
+FORK_UNTIL_REFUSED = """
+import os, time
+children = 0
+try:
+    while children < 10_000:
+        if os.fork() == 0:
+            time.sleep(30)
+            os._exit(0)
+        children += 1
+except OSError as exc:
+    print(children, type(exc).__name__)
+"""
+
+
+@pytest.mark.skipif(os.geteuid() != 0 or not (sandbox._PIDS_HIERARCHY / "tasks").exists(),
+                    reason="needs root and a cgroup v1 pids hierarchy (as on the course "
+                           "machines and CI)")
+def test_a_fork_bomb_hits_the_process_cap_and_the_run_goes_on(library, tmp_path):
+    limits = Limits(cell_timeout=10, processes=32)
+    result = _run(library, tmp_path, FORK_UNTIL_REFUSED, "print('after')", limits=limits)
+    outputs = _outputs(result)
+    children, error = outputs[0][0]["text"].split()
+    assert error == "BlockingIOError" and int(children) < limits.processes
+    assert outputs[1][0]["text"] == "after\n"
+    assert result.finished, result
+    assert not list(sandbox._PIDS_HIERARCHY.glob("autograder-*")), "the run's cgroup is removed"
