@@ -9,25 +9,39 @@ turn about an axis), so they are drawn here once, in one visual language:
   are told apart by their labels and line styles, never by colour alone;
 * the reference frame is drawn thin and dashed, the moving frames solid, and
   its labels sit part-way along its axes (the moving frames' labels sit past
-  the tips), so two frames that share an axis never print one label on the
-  other.
+  the tips);
+* :func:`show` moves any label that would print over another a few points
+  aside, the small ones (the reference frame's, the projections' feet, the
+  arcs' angles) before the main ones, so two frames that share an axis, or a
+  foot that lands on a labelled axis, never print one label on the other.
 
 The functions take a matplotlib ``Axes`` and draw on it; they return nothing
 or the ``Axes`` they made.  A page that downloads as a notebook needs this
 file next to it (it lives in the course repository's ``book/`` folder).
 """
 
+import weakref
+
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patheffects import withStroke
+from matplotlib.transforms import ScaledTranslation
+from mpl_toolkits.mplot3d import proj3d
 
 import rotlib
 
 __all__ = ["axes_2d", "axes_3d", "draw_arc", "draw_frame", "draw_frame_2d", "draw_projections",
-           "draw_ring", "draw_vector", "draw_vector_2d", "show"]
+           "draw_ring", "draw_vector", "draw_vector_2d", "separate_labels", "show"]
 
 # Colour-blind-safe hues (Okabe-Ito) for x, y, z; labels carry the meaning.
 AXIS_COLOURS = ("#D55E00", "#009E73", "#0072B2")
 POINT_COLOUR = "#CC79A7"
+
+# The small labels, which :func:`show` moves aside before any other.
+_YIELDING = weakref.WeakSet()
+# Where a yielding label may go, in points from where it was drawn, nearest first.
+_NUDGES = sorted(((dx, dy) for dx in range(-18, 19, 6) for dy in range(-15, 16, 5)),
+                 key=lambda d: (np.hypot(*d), -d[1], d[0]))
 
 
 def axes_3d(fig, position=111, title=None, limit=1.2, view=(22, 35)):
@@ -64,6 +78,17 @@ def axes_3d(fig, position=111, title=None, limit=1.2, view=(22, 35)):
     return ax
 
 
+def _small_label(ax, position, text, colour, fontsize=10, **options):
+    """Print a label that gives way to the others (see :func:`separate_labels`).
+
+    It is haloed in white, because it often sits on a line: a reference axis
+    under a moving one, a foot on its axis.
+    """
+    label = ax.text(*position, text, color=colour, fontsize=fontsize,
+                    path_effects=[withStroke(linewidth=3, foreground="white")], **options)
+    _YIELDING.add(label)
+
+
 def draw_frame(ax, R, name, origin=(0.0, 0.0, 0.0), length=1.0, reference=False):
     """Draw the frame whose axes are the columns of ``R``, each axis labelled.
 
@@ -90,9 +115,12 @@ def draw_frame(ax, R, name, origin=(0.0, 0.0, 0.0), length=1.0, reference=False)
         ax.plot(*np.stack([o, tip]).T, color=colour, **style)
         ax.scatter(*tip, color=colour, s=8 if reference else 14, depthshade=False)
         where = 0.7 if reference else 1.12
-        ax.text(*(o + where * length * R[:, column]), f"${letter}_{{{name}}}$",
-                color="0.35" if reference else colour, fontsize=11 if reference else 14,
-                ha="center", va="center")
+        if reference:
+            _small_label(ax, o + where * length * R[:, column], f"${letter}_{{{name}}}$", "0.35",
+                         fontsize=11, ha="center", va="center")
+        else:
+            ax.text(*(o + where * length * R[:, column]), f"${letter}_{{{name}}}$", color=colour,
+                    fontsize=14, ha="center", va="center")
 
 
 def draw_vector(ax, v, label, origin=(0.0, 0.0, 0.0), colour=POINT_COLOUR):
@@ -138,7 +166,7 @@ def draw_projections(ax, R, p, colour="0.4"):
         foot = coordinate * R[:, column]
         ax.plot(*np.stack([p, foot]).T, ":", color=colour, linewidth=1.2)
         ax.scatter(*foot, color=colour, s=10, depthshade=False)
-        ax.text(*(foot + 0.08), f"{coordinate:g}", color=colour, fontsize=10)
+        _small_label(ax, foot + 0.08, f"{coordinate:g}", colour)
 
 
 def draw_ring(ax, pivot, span, radius, colour, label=None, linewidth=4.0):
@@ -169,7 +197,7 @@ def draw_ring(ax, pivot, span, radius, colour, label=None, linewidth=4.0):
     bearings = 1.2 * radius * np.stack([-pivot, pivot])
     ax.plot(*bearings.T, color=colour, linewidth=1.2, linestyle="-.")
     if label:
-        ax.text(*(1.08 * radius * span), label, color=colour, fontsize=10)
+        _small_label(ax, 1.08 * radius * span, label, colour)
 
 
 def draw_arc(ax, axis, start, angle, radius=0.45, colour="0.25", label=None):
@@ -200,7 +228,7 @@ def draw_arc(ax, axis, start, angle, radius=0.45, colour="0.25", label=None):
     ax.quiver(*points[-2], *(points[-1] - points[-2]), color=colour, linewidth=1.4,
               arrow_length_ratio=3.0, length=1.0)
     if label:
-        ax.text(*(1.15 * points[ts.size // 2]), label, color=colour, fontsize=10)
+        _small_label(ax, 1.15 * points[ts.size // 2], label, colour)
 
 
 def axes_2d(ax, xlim=(-4.0, 4.0), ylim=(-4.0, 4.0), title=None):
@@ -263,7 +291,59 @@ def draw_vector_2d(ax, v, label, colour=POINT_COLOUR):
     ax.text(v[0] + 0.15, v[1] + 0.15, label, color=colour, fontsize=11)
 
 
+def _label_box(text, renderer):
+    """The box a label covers on the canvas, in display units.
+
+    A 3-D label knows only its 3-D position; it is projected with the axes'
+    current view, as ``Text3D.draw`` does, to measure where it is printed.
+    """
+    if not hasattr(text, "get_position_3d"):
+        return text.get_window_extent(renderer)
+    position = text.get_position_3d()
+    x, y, _ = proj3d.proj_transform(*position, text.axes.get_proj())
+    text.set_x(x)
+    text.set_y(y)
+    box = text.get_window_extent(renderer)
+    text.set_position_3d(position)
+    return box
+
+
+def separate_labels(fig):
+    """Move each label that would print over another a few points aside.
+
+    Labels are placed one by one, the main ones (the moving frames' axes, the
+    vectors) before the yielding ones (the reference frame's axes, the
+    projections' feet, the arcs' angles).  Each takes the nearest offset in
+    ``_NUDGES`` at which its box, padded by 1 pt, meets no label placed
+    before it, or stays where it was drawn if none is free.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Drawn once here, so that the layout and the 3-D views are final.
+    """
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    pad = fig.dpi / 72.0  # 1 pt in display units
+    for ax in fig.axes:
+        placed = []
+        for text in sorted((text for text in ax.texts if text.get_visible() and text.get_text()),
+                           key=lambda text: text in _YIELDING):
+            box = _label_box(text, renderer).padded(pad)
+            for dx, dy in _NUDGES:
+                moved = box.translated(dx * pad, dy * pad)
+                if not any(moved.overlaps(other) for other in placed):
+                    break
+            else:
+                dx, dy, moved = 0, 0, box
+            if (dx, dy) != (0, 0):
+                text.set_transform(text.get_transform()
+                                   + ScaledTranslation(dx / 72.0, dy / 72.0, fig.dpi_scale_trans))
+            placed.append(moved)
+
+
 def show(fig):
-    """Tighten the layout and display ``fig`` (inline in a notebook or on the page)."""
+    """Tighten the layout, move clashing labels apart and display ``fig``."""
     fig.tight_layout()
+    separate_labels(fig)
     plt.show()
