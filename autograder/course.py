@@ -133,6 +133,8 @@ def nbgrader_config(root, **grading):
     from autograder.intake.studenthtml import InertMarkdown, InertOutputs, markdown2html
     from autograder.judge.execute import SandboxExecute
     from autograder.report.feedback import FeedbackHTMLExporter, LockedGetGrades
+    from autograder.report.formgrade import (FORMGRADER_TEMPLATE_ROOT, FORMGRADER_TEMPLATES,
+                                             TEMPLATES, offline_mathjax)
 
     root = Path(root).resolve()
     c = Config()
@@ -163,7 +165,10 @@ def nbgrader_config(root, **grading):
                                         CSSHTMLHeaderPreprocessor]
     c.GenerateFeedback.exporter_class = FeedbackHTMLExporter
     c.HTMLExporter.sanitize_html = True
-    c.HTMLExporter.filters = {"markdown2html": markdown2html}
+    c.HTMLExporter.filters = {"markdown2html": markdown2html, "offline_mathjax": offline_mathjax}
+    # Formgrader's page with the vendored MathJax (autograder/report/formgrade.py).
+    c.HTMLExporter.extra_template_basedirs = [str(TEMPLATES), str(FORMGRADER_TEMPLATES)]
+    c.HTMLExporter.extra_template_paths = [str(FORMGRADER_TEMPLATE_ROOT)]
     for key, value in grading.items():
         setattr(c.SandboxExecute, key, value)
     if "lock_file" in grading:

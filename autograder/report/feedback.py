@@ -39,7 +39,7 @@ from autograder.batch.lock import gradebook_lock
 from autograder.intake.studenthtml import FEEDBACK_CSP
 
 __all__ = ["LockedGetGrades", "FeedbackHTMLExporter", "MATHJAX_FILES", "FEEDBACK_STYLE",
-           "page_scripts"]
+           "CDN_MATHJAX", "page_scripts"]
 
 _HERE = Path(__file__).resolve().parent
 #: The MathJax 3 files each page carries, in this order, under ``autograder/report/_vendor/``.
@@ -96,8 +96,8 @@ class _CompiledTemplates(jinja2.BytecodeCache):
 _TEMPLATES = _CompiledTemplates()
 
 
-# nbconvert's MathJax macro, which nbgrader's feedback template calls with the CDN's URL.
-_MATHJAX = re.compile(r"<!-- Load mathjax -->.*?<!-- End of mathjax configuration -->", re.S)
+#: What nbconvert's MathJax macro writes; nbgrader's templates call it with the CDN's URL.
+CDN_MATHJAX = re.compile(r"<!-- Load mathjax -->.*?<!-- End of mathjax configuration -->", re.S)
 
 
 def _sha256(text):
@@ -157,7 +157,7 @@ class FeedbackHTMLExporter(HTMLExporter):
         # First in <head>: a policy given by <meta> governs only what follows it.
         head = (f'<head>\n<meta http-equiv="Content-Security-Policy" content="{policy}">\n'
                 '<meta name="viewport" content="width=device-width, initial-scale=1">')
-        output = _MATHJAX.sub("", output.replace("<head>", head, 1))
+        output = CDN_MATHJAX.sub("", output.replace("<head>", head, 1))
         style = FEEDBACK_STYLE.read_text(encoding="utf-8")
         output = output.replace("</head>", f"<style>\n{style}</style>\n</head>", 1)
         # The last </body> (nbconvert's template nests one inside nbgrader's): the page is

@@ -45,10 +45,6 @@ ROOT = Path(__file__).resolve().parents[2]
 MAX_SCORE = "6"
 #: A student folder (an LMS's name for the student) that is itself a payload.
 HOSTILE_NAME = "<img src=x onerror=\"top.__pwned=['student-name']\">"
-#: formgrader's own MathJax (nbconvert's macro, from a CDN): the one request it makes elsewhere
-#: (aborted here, as on an offline machine).
-FORMGRADER_MATHJAX = ("https://cdnjs.cloudflare.com/ajax/libs/mathjax/2.7.7/latest.js"
-                      "?config=TeX-AMS_CHTML-full,Safe")
 
 # Inside the student's part of a page (the elements ``root`` selects): every trace of active
 # content left in the DOM.
@@ -392,11 +388,14 @@ def test_formgrader_with_the_instructor_logged_in_runs_no_student_script(jupyter
             assert page.locator("input.score").count() >= 1, student  # formgrader still works
             assert _leaks(page) == {"ran": [], "requested": []}, student
             assert page.evaluate(ACTIVE_DOM, "#notebook-container") == [], student
-            strays = [u for u in page.requests if u != FORMGRADER_MATHJAX
-                      and not any(u.startswith(base + p) for p in expected)]
+            # Nothing from elsewhere (every other request is aborted, as on an offline
+            # machine): the formulas are typeset by the vendored MathJax written into the page.
+            strays = [u for u in page.requests
+                      if not any(u.startswith(base + p) for p in expected)]
             assert strays == [], student
-            # Offline, formgrader's own script misses the MathJax it asked the CDN for.
-            assert set(page.errors) <= {"MathJax is not defined"}, student
+            assert _typeset(page) > 0, student
+            assert "cdnjs" not in page.content(), student
+            assert page.errors == [], student
     assert sorted(p.name for p in workspace.rglob("*")) == before
 
 
