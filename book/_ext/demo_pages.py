@@ -5,13 +5,13 @@ with the data ``demo_assets/demos.js`` draws from.  On the site no kernel runs,
 so the widgets would be dead; this extension
 
 * makes the HTML builders prefer ``text/html`` to the widget view;
-* adds ``demos.js`` (which draws the demos as SVG) and ``demos.css`` to the
-  pages that hold a demo, and to no other page;
+* adds ``demos.js`` (which draws the demos as SVG) and ``demos/demos.css`` to
+  the pages that hold a demo, and to no other page;
 * drops MyST-NB's saved widget state and widget manager (4 MB of JavaScript)
   from a page when none of its widget views is shown, which is every page
   whose only widgets are demos;
-* rebuilds when a file of ``demo_assets`` changed, since Sphinx copies static
-  files only on a build that writes pages.
+* rebuilds when a file of ``demo_assets`` or the style sheet changed, since
+  Sphinx copies static files only on a build that writes pages.
 """
 
 from pathlib import Path
@@ -20,6 +20,8 @@ from docutils import nodes
 from myst_nb.sphinx_ import NbMetadataCollector
 
 ASSETS = Path(__file__).resolve().parents[1] / "demo_assets"
+# The demos' style sheet lives in the demos package, which the live (Jupyter) view reads too.
+STYLE = Path(__file__).resolve().parents[1] / "demos" / "demos.css"
 DEMO_MARKER = 'class="rot-demo"'
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 HTML_BUILDERS = ("html", "dirhtml", "singlehtml")
@@ -29,7 +31,7 @@ def prefer_html(app, config):
     """Rank text/html above the widget view (MyST-NB ranks it 10) and serve demo_assets."""
     config.nb_mime_priority_overrides = [*config.nb_mime_priority_overrides,
                                          *((builder, "text/html", 5) for builder in HTML_BUILDERS)]
-    config.html_static_path = [*config.html_static_path, str(ASSETS)]
+    config.html_static_path = [*config.html_static_path, str(ASSETS), str(STYLE)]
 
 
 def add_demo_assets(app, pagename, templatename, context, doctree):
@@ -54,9 +56,9 @@ def add_demo_assets(app, pagename, templatename, context, doctree):
 
 def refresh_changed_assets(app, env, added, changed, removed):
     """Re-read the root page (so that the build writes, and copies static files) if
-    ``demo_assets`` differs from its copy in the built site."""
+    ``demo_assets`` or the style sheet differs from its copy in the built site."""
     built = Path(app.outdir) / "_static"
-    stale = [path.name for path in ASSETS.iterdir()
+    stale = [path.name for path in [*ASSETS.iterdir(), STYLE]
              if not (built / path.name).is_file()
              or (built / path.name).read_bytes() != path.read_bytes()]
     return [app.config.root_doc] if stale and app.config.root_doc in env.found_docs else []

@@ -12,6 +12,7 @@ import html
 import io
 import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import figures
 import ipywidgets as widgets
@@ -28,6 +29,9 @@ ARC_RADII = (0.3, 0.45, 0.6)
 GHOST = 0.7
 # Decimals of the tables written into the page: far below what is printed (3).
 TABLE_DECIMALS = 9
+# The site's style sheet for the demos, also written into the live view, so that Jupyter
+# shows the same value table and matrices between brackets.
+STYLE = Path(__file__).with_name("demos.css")
 
 
 @dataclass(frozen=True)
@@ -221,7 +225,8 @@ class Demo:
             w.observe(redraw, names="value")
         redraw()
         values.layout = widgets.Layout(flex="1 1 22em")
-        return widgets.VBox([widgets.HTML(f"<b>{html.escape(self.title)}</b>"),
+        title = f"<style>{STYLE.read_text(encoding='utf-8')}</style><b>{html.escape(self.title)}</b>"
+        return widgets.VBox([widgets.HTML(title),
                              widgets.HBox(controls, layout=widgets.Layout(flex_flow="row wrap")),
                              widgets.HBox([picture, values],
                                           layout=widgets.Layout(flex_flow="row wrap"))])
@@ -362,8 +367,8 @@ def format_value(kind, value):
 def rows_html(rows):
     """The printed values, one labelled row each: ``rows`` lists ``(label, kind, value)``.
 
-    A plain two-column table, readable without the site's style sheet (in
-    JupyterLab, or printed).
+    A plain two-column table, readable without a style sheet; the site and
+    the live view style it with :data:`STYLE` (matrices between brackets).
     """
     items = "".join(f'<tr><th scope="row">{html.escape(label)}</th>'
                     f"<td>{format_value(kind, value)}</td></tr>" for label, kind, value in rows)

@@ -158,6 +158,17 @@ def test_convention_card_names_every_convention():
         assert item in card, f"the convention card does not settle {item!r}"
 
 
+@pytest.mark.parametrize("page", PAGES)
+def test_every_definition_list_term_starts_after_a_blank_line(page):
+    """A term written straight under the previous definition is read as more of that
+    definition: the convention card once showed 13 of its 16 terms."""
+    lines = page_source(page).split("\n")
+    glued = [lines[i] for i in range(1, len(lines) - 1)
+             if re.match(r": \S", lines[i + 1]) and lines[i].strip() and not lines[i].startswith(":")
+             and lines[i - 1].strip() and not lines[i - 1].startswith("```")]
+    assert glued == [], f"{page}: these terms need a blank line above them"
+
+
 def test_translation_table_has_every_row():
     table = page_source("book/notation").split("## The card in other notations", 1)[1]
     for row in ("| Craig", "| Lynch and Park", "| Finite Rotations", "| aerospace, 3-2-1",

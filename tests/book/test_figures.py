@@ -5,7 +5,6 @@ Each chapter's code cells run here, in order, as the build runs them, with
 yielding labels aside, every pair of labels in each panel must be apart.
 """
 
-import sys
 from itertools import combinations
 
 import matplotlib
@@ -30,19 +29,10 @@ def label_clashes(fig, figures):
     return clashes
 
 
-@pytest.fixture
-def book_on_path(monkeypatch):
+@pytest.mark.parametrize("page", FIGURE_CHAPTERS)
+def test_no_label_prints_over_another(page, monkeypatch):
     monkeypatch.chdir(BOOK)
     monkeypatch.syspath_prepend(str(BOOK))
-    matplotlib.use("Agg")
-    yield
-    for name in [name for name, module in sys.modules.items()
-                 if getattr(module, "__file__", None) and str(BOOK) in str(module.__file__)]:
-        del sys.modules[name]  # the next chapter imports book/'s helpers afresh
-
-
-@pytest.mark.parametrize("page", FIGURE_CHAPTERS)
-def test_no_label_prints_over_another(page, book_on_path):
     import figures
     import matplotlib.pyplot as plt
 
@@ -51,14 +41,15 @@ def test_no_label_prints_over_another(page, book_on_path):
     def show(fig):
         fig.tight_layout()
         figures.separate_labels(fig)
-        shown.append((fig, label_clashes(fig, figures)))
+        shown.append(label_clashes(fig, figures))
         plt.close(fig)
 
-    figures.show = show
+    monkeypatch.setattr(figures, "show", show)
     namespace = {"__name__": "__main__"}
     notebook = read_myst_markdown_notebook((ROOT / f"{page}.md").read_text())
-    for cell in notebook.cells:
-        if cell.cell_type == "code":
-            exec(compile(cell.source, f"<{page}>", "exec"), namespace)
+    with matplotlib.rc_context():  # what a page sets stays on that page
+        for cell in notebook.cells:
+            if cell.cell_type == "code":
+                exec(compile(cell.source, f"<{page}>", "exec"), namespace)
     assert shown, f"{page} calls figures.show, but no figure was shown"
-    assert [clashes for _, clashes in shown if clashes] == []
+    assert [clashes for clashes in shown if clashes] == []

@@ -454,6 +454,34 @@ def test_live_widget_recomputes_when_a_control_moves(factory, rng):
     assert values.value == demos.rows_html(demo.scene(**state)[1])
 
 
+# In the browser: the border widths of a matrix's two brackets (CSS pseudo-elements).
+BRACKETS = """() => {
+  const matrix = document.querySelector("table.rot-demo-matrix");
+  return ["::before", "::after"].map((where) => {
+    const style = getComputedStyle(matrix, where);
+    return [style.borderTopWidth, style.borderLeftWidth, style.borderRightWidth];
+  });
+}"""
+
+
+def test_live_view_draws_matrices_between_brackets_as_the_site_does(browser):
+    """The live (Jupyter) view carries the site's style sheet: its matrices are printed
+    between square brackets, not as a bare grid (issue 11: "use brackets")."""
+    demo = demos.axis_angle()
+    box = demo.widget()
+    title, values = box.children[0].value, box.children[2].children[1].value
+    assert title.startswith(f"<style>{demos.core.STYLE.read_text(encoding='utf-8')}</style>")
+    page = browser.new_page()
+    try:
+        page.set_content(f"<body>{title}{values}</body>")
+        # A left bracket has no right border and a right one no left border: "[ ]", not "| |".
+        assert page.evaluate(BRACKETS) == [["2px", "2px", "0px"], ["2px", "0px", "2px"]]
+        page.set_content(f"<body>{values}</body>")
+        assert page.evaluate(BRACKETS) == [["0px", "0px", "0px"]] * 2  # the control
+    finally:
+        page.close()
+
+
 def test_value_formats_match_demos_js():
     assert demos.format_number(-1e-17) == "0.000"
     assert demos.format_angle(-0.04) == "0.0°"
