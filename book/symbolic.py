@@ -1,8 +1,8 @@
 """Symbolic elementary rotations, for the derivations in the book (sympy).
 
-The active matrices of Craig's eq. 2.63 and Lynch & Park's ``Rot(x̂, θ)``,
+The active matrices of Craig (2.63) and Lynch & Park's ``Rot(x̂, θ)``,
 ``Rot(ŷ, θ)``, ``Rot(ẑ, θ)``, with sympy entries, so a chapter can multiply
-a sequence out exactly (eqs. 2.64 and 2.80) and then check the result
+a sequence out exactly (Craig (2.64) and Craig (2.80)) and then check the result
 numerically against rotlib, which computes the same matrices in floating point.
 """
 

@@ -1,7 +1,7 @@
 """Equivalent angle-axis: the rotation by θ about a unit axis k̂ (Rodrigues).
 
 Every rotation is a single turn by some angle θ about some unit axis k̂
-(Euler's rotation theorem).  Craig writes it :math:`R_K(θ)` (eq. 2.80), Lynch
+(Euler's rotation theorem).  Craig writes it :math:`R_K(θ)`, Craig (2.80), Lynch
 & Park :math:`\\mathrm{Rot}(\\hat\\omega, θ)` (§3.2.3).  The closed form is
 Rodrigues' formula
 
@@ -58,7 +58,7 @@ def _axis_angle_kernel(backend, comps, degrees):
 def axis_angle_to_matrix(axis, angle, degrees=False, normalize=False, atol=None):
     r"""Rotation by ``angle`` about the unit vector ``axis`` (Rodrigues' formula).
 
-    Craig eq. 2.80, with :math:`c\theta = \cos\theta`, :math:`s\theta = \sin\theta`,
+    Craig (2.80), with :math:`c\theta = \cos\theta`, :math:`s\theta = \sin\theta`,
     :math:`v\theta = 1 - \cos\theta`:
 
     .. math::

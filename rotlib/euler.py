@@ -12,10 +12,10 @@ axes the rotations are about, the rule scipy uses:
   Z-Y-X Euler angles, :math:`R_{Z'Y'X'}(α, β, γ) = R_Z(α) R_Y(β) R_X(γ)`.
 * lowercase is **extrinsic**: about the fixed (space) axes, so the matrices
   pre-multiply.  ``"xyz"`` with angles ``(γ, β, α)`` is Craig's X-Y-Z fixed
-  angles, :math:`R_{XYZ}(γ, β, α) = R_Z(α) R_Y(β) R_X(γ)` (eq. 2.63).
+  angles, :math:`R_{XYZ}(γ, β, α) = R_Z(α) R_Y(β) R_X(γ)` (Craig (2.63)).
 
 The angles are always given in the order of the letters.  The two examples
-above are the same matrix, Craig's eq. 2.64: a sequence about fixed axes
+above are the same matrix, Craig (2.64): a sequence about fixed axes
 equals the reversed sequence about current axes.  Twelve sequences, each
 intrinsic or extrinsic, make the 24 conventions.
 
@@ -164,7 +164,7 @@ def euler_to_matrix(angles, seq, degrees=False):
     ``"ijk"``, :math:`R = R_k(a_3) R_j(a_2) R_i(a_1)` (about fixed axes,
     pre-multiply).  Craig's Z-Y-X Euler angles ``euler_to_matrix([α, β, γ],
     "ZYX")`` and X-Y-Z fixed angles ``euler_to_matrix([γ, β, α], "xyz")``
-    both give eq. 2.64:
+    both give Craig (2.64):
 
     .. math::
 

@@ -39,7 +39,7 @@ def skew(v):
 
         [v] = \begin{bmatrix} 0 & -v_3 & v_2 \\ v_3 & 0 & -v_1 \\ -v_2 & v_1 & 0 \end{bmatrix}
 
-    (Lynch & Park eq. 3.30.)
+    MR (3.30).
 
     Parameters
     ----------
@@ -117,7 +117,7 @@ def _log_kernel(backend, r):
 def rotvec_to_matrix(rotvec, degrees=False):
     r"""The rotation :math:`\exp([\hat\omega]\theta)` of exponential coordinates ω̂θ.
 
-    Lynch & Park eq. 3.51 (Rodrigues):
+    MR (3.51) (Rodrigues):
 
     .. math::
 

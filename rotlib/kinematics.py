@@ -25,7 +25,7 @@ that is :math:`\omega = E(a)\, \dot a` with a 3x3 matrix ``E`` whose columns
 are those three axes (Lynch & Park §3.2.2 for ω; the derivation is the
 chain rule on the product, as in Diebel, *Representing Attitude*, 2006).  An
 extrinsic sequence ``"ijk"`` is the intrinsic ``"KJI"`` with the angles
-reversed (Craig eq. 2.64), so the same formula serves all 24 conventions.
+reversed (Craig (2.64)), so the same formula serves all 24 conventions.
 
 ``det E = ±cos a_2`` (Tait-Bryan) or ``±sin a_2`` (proper Euler): ``E`` loses
 rank exactly at gimbal lock, where the first and third axes line up.  There
@@ -42,7 +42,7 @@ Integration
 For ω constant over a step Δt (in either frame: constant ω_s keeps ω_b
 constant too, since :math:`\exp([\omega]t)\,\omega = \omega`),
 :math:`R(t + Δt) = \exp([\omega_s] Δt)\, R(t) = R(t) \exp([\omega_b] Δt)`
-exactly (Lynch & Park eq. 3.51 and Prop. 3.11), the update
+exactly (MR (3.51) and MR Prop. 3.11), the update
 :func:`integrate_angular_velocity` performs with :func:`rotlib.rotvec_to_matrix`.
 Unlike Euler's step ``R + \dot R Δt``, it stays on SO(3) to rounding.
 """
@@ -322,7 +322,7 @@ def integrate_angular_velocity(R, omega, dt, frame="space", degrees=False, atol=
         R(t + \Delta t) = R(t)\, \exp([\omega_b]\,\Delta t) \quad\text{(body)},
 
     the solution of :math:`\dot R = [\omega_s] R = R [\omega_b]` (Lynch & Park
-    §3.2.2 and eq. 3.51), with the exponential by Rodrigues' formula
+    §3.2.2 and MR (3.51)), with the exponential by Rodrigues' formula
     (:func:`rotlib.rotvec_to_matrix`).  The result is a rotation to rounding,
     whatever the step; the naive update ``R + [ω_s] R Δt`` is not.
 

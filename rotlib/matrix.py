@@ -14,16 +14,16 @@ is ``R^T R = I``, and when ``det R = +1`` (a right-handed frame; ``det R = -1``
 is an *improper rotation*, a rotation combined with a reflection or with the
 point inversion -I, which turns a right-handed frame into a left-handed one).  Six constraints leave three degrees
 of freedom (Craig, *Introduction to Robotics*, §2.8; Lynch & Park,
-Definition 3.1).
+MR Def. 3.1).
 
 The **passive** matrices ``[T_x], [T_y], [T_z]`` of the Finite Rotations notes
-(eq. 1.1) turn coordinates in the old axes into coordinates in axes rotated by
+(FR (1.1)) turn coordinates in the old axes into coordinates in axes rotated by
 the angle; they are the transposes of the active ones: ``T = R^T``, so
 ``passive_z(psi) == rot_z(-psi) == rot_z(psi).T``.
 
 Composition.  A rotation about a *fixed* (space) axis pre-multiplies, one about
 a *current* (body) axis post-multiplies (Craig §2.8; Lynch & Park §3.2.1,
-Figure 3.9): :func:`compose_fixed` and :func:`compose_body` take the rotations
+MR Fig. 3.9): :func:`compose_fixed` and :func:`compose_body` take the rotations
 in the order they are applied.
 
 Every function takes one input or any leading batch shape and broadcasts like
@@ -85,7 +85,7 @@ def rot_x(angle, degrees=False):
         R_X(\theta) = \begin{bmatrix} 1 & 0 & 0 \\ 0 & c\theta & -s\theta \\
         0 & s\theta & c\theta \end{bmatrix}
 
-    (Craig eq. 2.63, the rightmost factor; Lynch & Park §3.2.3.1.)
+    (Craig (2.63), the rightmost factor; Lynch & Park §3.2.3.1.)
 
     Parameters
     ----------
@@ -114,7 +114,7 @@ def rot_y(angle, degrees=False):
         R_Y(\theta) = \begin{bmatrix} c\theta & 0 & s\theta \\ 0 & 1 & 0 \\
         -s\theta & 0 & c\theta \end{bmatrix}
 
-    (Craig eq. 2.63, the middle factor.)  Parameters and returns as :func:`rot_x`.
+    (Craig (2.63), the middle factor.)  Parameters and returns as :func:`rot_x`.
 
     Examples
     --------
@@ -132,7 +132,7 @@ def rot_z(angle, degrees=False):
         R_Z(\theta) = \begin{bmatrix} c\theta & -s\theta & 0 \\ s\theta & c\theta & 0 \\
         0 & 0 & 1 \end{bmatrix}
 
-    (Craig eq. 2.63, the leftmost factor.)  Parameters and returns as :func:`rot_x`.
+    (Craig (2.63), the leftmost factor.)  Parameters and returns as :func:`rot_x`.
 
     Examples
     --------
@@ -143,7 +143,7 @@ def rot_z(angle, degrees=False):
 
 
 def passive_x(angle, degrees=False):
-    r"""Passive (coordinate) transformation ``[T_x](φ)`` of the Finite Rotations notes, eq. 1.1.
+    r"""Passive (coordinate) transformation ``[T_x](φ)`` of FR (1.1).
 
     .. math::
 
@@ -158,7 +158,7 @@ def passive_x(angle, degrees=False):
 
 
 def passive_y(angle, degrees=False):
-    r"""Passive transformation ``[T_y](θ)`` (Finite Rotations, eq. 1.1).
+    r"""Passive transformation ``[T_y](θ)`` (FR (1.1)).
 
     .. math::
 
@@ -171,7 +171,7 @@ def passive_y(angle, degrees=False):
 
 
 def passive_z(angle, degrees=False):
-    r"""Passive transformation ``[T_z](ψ)`` (Finite Rotations, eq. 1.1).
+    r"""Passive transformation ``[T_z](ψ)`` (FR (1.1)).
 
     .. math::
 
@@ -181,7 +181,7 @@ def passive_z(angle, degrees=False):
     Examples
     --------
     Axes rotated 45° about z see the point (2, 3, 0) at (3.536, 0.707, 0)
-    (Finite Rotations, eqs. 1.2-1.3):
+    (FR (1.2) and FR (1.3)):
 
     >>> passive_z(45, degrees=True) @ [2.0, 3.0, 0.0]
     array([3.53553391, 0.70710678, 0.        ])
@@ -195,7 +195,7 @@ def _so2_kernel(backend, comps, degrees):
 
 
 def rot_2d(angle, degrees=False):
-    r"""A rotation of the plane, an element of SO(2) (Lynch & Park, Definition 3.2).
+    r"""A rotation of the plane, an element of SO(2) (Lynch & Park, MR Def. 3.2).
 
     .. math::
 
@@ -422,9 +422,9 @@ def compose_fixed(*Rs, atol=None):
         R = R_n \cdots R_2 R_1
 
     Each new rotation about an axis of the fixed frame pre-multiplies (Craig
-    §2.8, eq. 2.63; Lynch & Park: :math:`R R_{sb}` rotates {b} about an axis
+    §2.8, Craig (2.63); Lynch & Park: :math:`R R_{sb}` rotates {b} about an axis
     of {s}).  In the passive convention of the Finite Rotations notes the same
-    physical sequence reads :math:`[T] = [T_1][T_2] \cdots [T_n]` (eq. 1.5),
+    physical sequence reads :math:`[T] = [T_1][T_2] \cdots [T_n]` (FR (1.5)),
     which is this product transposed.
 
     Parameters
@@ -441,7 +441,7 @@ def compose_fixed(*Rs, atol=None):
 
     Examples
     --------
-    X-Y-Z fixed angles (Craig eq. 2.63):
+    X-Y-Z fixed angles (Craig (2.63)):
 
     >>> g, b, a = 0.1, 0.2, 0.3
     >>> np.allclose(compose_fixed(rot_x(g), rot_y(b), rot_z(a)), rot_z(a) @ rot_y(b) @ rot_x(g))
@@ -461,14 +461,14 @@ def compose_body(*Rs, atol=None):
     Each new rotation about an axis of the moving frame post-multiplies (Craig
     §2.8, Z-Y-X Euler angles; Lynch & Park: :math:`R_{sb} R` rotates {b} about
     its own axis).  In the passive convention of the Finite Rotations notes the
-    same sequence reads :math:`[T] = [T_n] \cdots [T_2][T_1]` (eq. 1.4), this
+    same sequence reads :math:`[T] = [T_n] \cdots [T_2][T_1]` (FR (1.4)), this
     product transposed.
 
     Parameters and returns as :func:`compose_fixed`.
 
     Examples
     --------
-    Z-Y-X Euler angles equal X-Y-Z fixed angles taken in reverse (Craig eq. 2.64):
+    Z-Y-X Euler angles equal X-Y-Z fixed angles taken in reverse (Craig (2.64)):
 
     >>> a, b, g = 0.3, 0.2, 0.1
     >>> np.allclose(compose_body(rot_z(a), rot_y(b), rot_x(g)),

@@ -130,7 +130,7 @@ def quat_to_matrix(q, normalize=False, atol=None):
         2(xz - wy) & 2(yz + wx) & 1 - 2(x^2 + y^2)
         \end{bmatrix}
 
-    which is Rodrigues' formula (Craig eq. 2.80) with ``w = cos(θ/2)`` and
+    which is Rodrigues' formula (Craig (2.80)) with ``w = cos(θ/2)`` and
     ``(x, y, z) = sin(θ/2) k̂``.
 
     Parameters

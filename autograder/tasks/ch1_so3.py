@@ -1,6 +1,6 @@
 """Checks of assignment 1: SO(3) — what makes a matrix a rotation.
 
-Lynch & Park §3.2 (E16), Craig §2.8 (E8): ``R^T R = I`` and ``det R = +1``;
+Lynch & Park §3.2, Craig §2.8: ``R^T R = I`` and ``det R = +1``;
 nine entries, six constraints, three degrees of freedom.
 """
 

@@ -1,6 +1,6 @@
 """Checks of assignment 2: rotating the axes versus rotating the point.
 
-The Finite Rotations notes (E1-E5): the passive matrix ``[T_z](ψ)`` of FR (1.1)
+The Finite Rotations notes: the passive matrix ``[T_z](ψ)`` of FR (1.1)
 turns coordinates in frame {a} into coordinates in frame {b}, rotated by ψ about
 ``ẑ_a``; the active ``R_z(ψ) = [T_z](ψ)^T`` rotates the point instead.  With
 ``p_a = (2, 3, 0)`` and ψ = 45°: ``p_b = (3.536, 0.707, 0)`` (FR (1.2), FR (1.3))

@@ -1,6 +1,6 @@
 """Checks of assignment 3: frames, and the three uses of a rotation matrix.
 
-Lynch & Park §3.2.1 (E18-E20, MR Fig. 3.7): ``R_ab`` holds the axes of {b}
+Lynch & Park §3.2.1 (MR Fig. 3.7): ``R_ab`` holds the axes of {b}
 in {a}; ``R_ab = R_sa^T R_sb``; ``p_a = R_ab p_b``; subscripts cancel,
 ``R_ab R_bc = R_ac``.  MR Fig. 3.7: ``R_b = Rot(ẑ, 90°)``,
 ``R_c = R_b Rot(ŷ, -90°)``, ``p_a = (1, 1, 0)``, ``p_b = (1, -1, 0)``.

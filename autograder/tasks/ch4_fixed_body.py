@@ -1,9 +1,9 @@
 """Checks of assignment 4: rotations about fixed axes versus body axes.
 
-Craig §2.8, Lynch & Park §3.2.1 (MR Fig. 3.9, E22): about fixed (space) axes
+Craig §2.8, Lynch & Park §3.2.1 (MR Fig. 3.9): about fixed (space) axes
 the rotations pre-multiply, ``R = R_n ... R_1``; about the current (body)
 axes they post-multiply, ``R = R_1 ... R_n``.  The Finite Rotations notes
-(FR (1.4), FR (1.5), E6, E7) write the same in the passive convention: the
+(FR (1.4), FR (1.5)) write the same in the passive convention: the
 body-fixed sequence φ about x, θ about y, ψ about z is
 ``[T] = [T_ψ][T_θ][T_φ] = (R_x(φ) R_y(θ) R_z(ψ))^T``.
 """

@@ -1,6 +1,6 @@
 """Checks of assignment 5: Z-Y-X Euler angles, X-Y-Z fixed angles, one more sequence.
 
-Craig §2.8 (E9, E10): ``R_Z'Y'X'(α, β, γ) = R_Z(α) R_Y(β) R_X(γ)`` (about the
+Craig §2.8: ``R_Z'Y'X'(α, β, γ) = R_Z(α) R_Y(β) R_X(γ)`` (about the
 current axes, post-multiplied) equals ``R_XYZ(γ, β, α)`` (about the fixed
 axes, X first: pre-multiplied), Craig (2.64).  rotlib names them ``"ZYX"`` with
 angles (α, β, γ) and ``"xyz"`` with angles (γ, β, α).

@@ -1,6 +1,6 @@
 """Checks of assignment 6: the Z-Y-X inverse with atan2, and gimbal lock.
 
-Craig §2.8 (E11, E12 of the notes).  ``zyx_inverse(R)`` returns Craig's Z-Y-X
+Craig §2.8.  ``zyx_inverse(R)`` returns Craig's Z-Y-X
 Euler angles (α, β, γ), ``R = R_Z(α) R_Y(β) R_X(γ)``; it is judged by the
 invariant ``euler_to_matrix(angles, "ZYX") ≈ R``, so either branch and, at
 the lock, any split of γ − α (β = +90°) or γ + α (β = −90°) earns full marks.

@@ -1,10 +1,10 @@
 """Checks of assignment 7: equivalent angle-axis and Rodrigues' formula.
 
-Craig §2.8, Craig (2.80); Lynch & Park §3.2.3 (E14, E15, E21).  Rodrigues:
+Craig §2.8, Craig (2.80); Lynch & Park §3.2.3.  Rodrigues:
 ``R = cos θ I + sin θ [k̂] + (1 - cos θ) k̂ k̂^T``.  The inverse is judged by
 the invariant ``Rot(k̂, θ) ≈ R`` with ``|k̂| = 1``, so (-k̂, -θ), θ + 2π, any
 axis at θ = 0 and either axis at θ = π earn full marks.  The five-rotation
-derivation (E15) is ``R_x(-α) R_y(β) R_z(θ) R_y(-β) R_x(α)`` with
+derivation is ``R_x(-α) R_y(β) R_z(θ) R_y(-β) R_x(α)`` with
 ``sin α = k_y / d``, ``cos α = k_z / d``, ``d = sqrt(k_y² + k_z²)``,
 ``sin β = k_x``, ``cos β = d``; the notes misprint its first factor as R_y(α).
 """

@@ -158,6 +158,8 @@
       const k = index(controls.gamma, state.gamma);
       const afterTwo = matmul(t.z[i], t.y[j]);
       const R = matmul(afterTwo, t.x[k]);
+      const stages = [identity(3), t.z[i], afterTwo, R];
+      const shown = Number(state.step);
       const first = [0, 0, 1];
       const second = column(t.z[i], 1);
       const third = column(afterTwo, 0);
@@ -167,22 +169,32 @@
       const lock = t.locked[String(j)];
       const recovered = lock ? lock[i][k] : [t.alpha[i], t.beta[j], t.gamma[k]];
       const locked = Boolean(lock);
-      const span = (v) => [scale(v, -1.25), scale(v, 1.25)];
+      const span = (v) => [scale(v, 1.25), scale(v, -1.25)]; // labelled at the negative end
+      const rows = [["α, β, γ (Z-Y-X Euler)", "angles", [state.alpha, state.beta, state.gamma]],
+        ["γ − α and γ + α", "angles", [state.gamma - state.alpha, state.gamma + state.alpha]],
+        ["angle between the 1st and 3rd axes", "angle", between],
+        ["rotlib recovers α, β, γ", "angles", recovered],
+        ["gimbal lock (rotlib.is_gimbal_locked)", "text", locked ? "yes" : "no"],
+        ["R =", "matrix", R]];
+      let title = `α = ${g(state.alpha)}°, β = ${g(state.beta)}°, γ = ${g(state.gamma)}°`;
+      const stepText = specsText(controls.step, state.step);
+      if (shown < 3) {
+        // The step-through: the frame after the first turns, and their product, above R.
+        rows.splice(rows.length - 1, 0, [`shown: ${stepText}, ${t.partial[shown]} =`, "matrix", stages[shown]]);
+        title += ` (${shown} of 3 turns)`;
+      }
+      const name = shown > 0 && shown < 3 ? STAGE_NAMES[shown] : "b";
       return {
         panels: [{
-          title: `α = ${g(state.alpha)}°, β = ${g(state.beta)}°, γ = ${g(state.gamma)}°`, dims: 3, limit: 1.3,
-          frames: [[identity(3), "a", true, 1], [R, "b", false, 1]], vectors: [],
+          title, dims: 3, limit: 1.3,
+          frames: [[identity(3), "a", true, 1], [stages[shown], name, false, 1]], vectors: [],
           lines: [{ points: span(first), label: "1st axis z_a", style: "axis" },
             { points: span(second), label: "2nd axis y_b′", style: "guide" },
             { points: span(third), label: "3rd axis x_b″", style: "highlight" }],
         }],
-        rows: [["α, β, γ (Z-Y-X Euler)", "angles", [state.alpha, state.beta, state.gamma]],
-          ["γ − α and γ + α", "angles", [state.gamma - state.alpha, state.gamma + state.alpha]],
-          ["angle between the 1st and 3rd axes", "angle", between],
-          ["rotlib recovers α, β, γ", "angles", recovered],
-          ["gimbal lock (rotlib.is_gimbal_locked)", "text", locked ? "yes" : "no"],
-          ["R =", "matrix", R]],
-        summary: `Z-Y-X Euler angles ${g(state.alpha)}°, ${g(state.beta)}°, ${g(state.gamma)}°: the 1st and 3rd ` +
+        rows,
+        summary: `Z-Y-X Euler angles ${g(state.alpha)}°, ${g(state.beta)}°, ${g(state.gamma)}°` +
+          (shown < 3 ? `, ${stepText}` : "") + `: the 1st and 3rd ` +
           `rotation axes are ${between.toFixed(1)}° apart${locked ? ", on one line: gimbal lock" : ""}.`,
       };
     },
@@ -670,6 +682,35 @@
     return out;
   }
 
+  // Where a label may move to, in pixels, nearest first (upwards before downwards).
+  const NUDGES = [];
+  for (let dx = -18; dx <= 18; dx += 6) for (let dy = -15; dy <= 15; dy += 5) NUDGES.push([dx, dy]);
+  NUDGES.sort((a, b) => Math.hypot(...a) - Math.hypot(...b) || a[1] - b[1] || a[0] - b[0]);
+
+  // The labels as SVG text, each moved to the nearest offset where it prints over no label
+  // placed before it: the main labels (moving frames, vectors) first, then the lines', then
+  // the reference frame's (book/figures.py's separate_labels does the same for the figures).
+  // A label's box is estimated from its length and size; it stays put if no offset is free.
+  function placeLabels(specs) {
+    const placed = [];
+    const order = specs.map((_, i) => i).sort((a, b) => specs[a].rank - specs[b].rank || a - b);
+    const at = specs.map((spec) => spec.at);
+    for (const i of order) {
+      const { text, size } = specs[i];
+      const halfWidth = (0.3 * size * String(text).replace(/_/g, "").length) + 1;
+      const halfHeight = size / 2 + 1;
+      const box = ([dx, dy]) => [at[i][0] + dx - halfWidth, at[i][1] + dy - halfHeight,
+        at[i][0] + dx + halfWidth, at[i][1] + dy + halfHeight];
+      const free = NUDGES.find((nudge) => {
+        const b = box(nudge);
+        return !placed.some((p) => b[0] < p[2] && p[0] < b[2] && b[1] < p[3] && p[1] < b[3]);
+      }) || [0, 0];
+      placed.push(box(free));
+      at[i] = [at[i][0] + free[0], at[i][1] + free[1]];
+    }
+    return specs.map((spec, i) => textAt(at[i], spec.text, spec.colour, spec.size));
+  }
+
   // One panel as SVG markup: lines drawn far to near (each at its middle's depth), labels on top.
   function panelSvg(panel, id, colours, eye, size) {
     const project = projector(panel, eye, size);
@@ -692,14 +733,15 @@
       for (let j = 0; j < panel.dims; j++) {
         const tip = scale(column(R, j), length);
         add([zero, tip], colours.axes[j], (reference ? 2 : 4) * thin, reference ? "6 5" : "");
-        labels.push(textAt(project(scale(tip, 1.14)), `${"xyz"[j]}_${label(name)}`,
-          reference ? colours.muted : colours.axisText[j], reference ? 13 : 16));
+        labels.push({ at: project(scale(tip, 1.14)), text: `${"xyz"[j]}_${label(name)}`, rank: reference ? 2 : 0,
+          colour: reference ? colours.muted : colours.axisText[j], size: reference ? 13 : 16 });
       }
     }
     for (const [v, name, muted] of panel.vectors) {
       const colour = muted ? colours.muted : colours.point;
       const [, tip] = add([zero, v], colour, 3, "", arrow(colour));
-      labels.push(textAt([tip[0] + 10, tip[1] - 10], label(name), muted ? colours.muted : colours.pointText, 16));
+      labels.push({ at: [tip[0] + 10, tip[1] - 10], text: label(name), rank: 0,
+        colour: muted ? colours.muted : colours.pointText, size: 16 });
     }
     for (const line of panel.lines) {
       if (line.points.length < 2) continue;
@@ -709,7 +751,8 @@
         line.style === "guide" ? "2 4" : "");
       if (line.label) {
         const at = screen[line.style === "arc" ? Math.floor(screen.length / 2) : screen.length - 1];
-        labels.push(textAt(at, line.label, line.style === "highlight" ? colours.pointText : colours.text, 13));
+        labels.push({ at, text: line.label, rank: 1, size: 13,
+          colour: line.style === "highlight" ? colours.pointText : colours.text });
       }
     }
     lines.sort((a, b) => a[0] - b[0]);
@@ -717,7 +760,7 @@
       `refX="7" refY="5" markerWidth="4" markerHeight="4" orient="auto-start-reverse">` +
       `<path d="M0,0L10,5L0,10z" fill="${colour}"/></marker>`).join("");
     return `<defs>${defs}</defs>` + backdrop(panel, project, eye, colours).join("") +
-      lines.map(([, markup]) => markup).join("") + labels.join("") +
+      lines.map(([, markup]) => markup).join("") + placeLabels(labels).join("") +
       textAt([size / 2, TITLE / 2], panel.title, colours.text, 14);
   }
 

@@ -1,4 +1,4 @@
-"""The same two turns about fixed and about body axes (Lynch & Park, Figure 3.9)."""
+"""The same two turns about fixed and about body axes (MR Fig. 3.9)."""
 
 import numpy as np
 
@@ -50,7 +50,7 @@ def fixed_vs_body(first=("x", 90), second=("z", 90)):
     ----------
     first, second : tuple of (str, float), optional
         Starting axis letter and angle (degrees, a multiple of 5) of each
-        turn; the default is Lynch and Park's Figure 3.9.
+        turn; the default is MR Fig. 3.9.
 
     Returns
     -------

@@ -214,7 +214,7 @@ def test_chapters_use_the_cards_frames(page):
 
 # The numbers the sources use: FR (1.1)-(1.5), Craig (2.63), (2.64), (2.80) and Fig. 2.17,
 # MR Defs. and Props. 3.1-3.4 and Figs. 3.7-3.9.
-SOURCE_NUMBER = re.compile(r"(?<![\d.])(1\.[1-5]|2\.17|2\.6[34]|2\.80|3\.[1-47-9])(?![\d]|\.\d)")
+SOURCE_NUMBER = re.compile(r"(?<![\d.])(1\.[1-5]|2\.17|2\.6[34]|2\.80|3\.[1-47-9])(?![\d]|\.\d|e[-+\d])")
 PREFIX = re.compile(r"(FR \(|Craig \(|MR (?:Figs?|Props?|Defs?)\. |Craig Fig\. |§|Eigen "
                     r"|\d\)?(?:, \(?| to FR \(|–| and ))$")
 
@@ -238,9 +238,16 @@ def test_assignment_markdown_prefixes_source_numbers(path):
 TASK_MODULES = sorted((ROOT / "autograder" / "tasks").glob("ch*.py"))
 
 
-@pytest.mark.parametrize("path", TASK_MODULES, ids=lambda p: p.stem)
-def test_grader_messages_prefix_source_numbers(path):
-    # Case labels, titles and hints reach the student's feedback, so they follow the same rule.
+# What a reader meets through help(): rotlib and the book's helper modules.
+LIBRARY_MODULES = sorted([*(ROOT / "rotlib").glob("*.py"), *(ROOT / "book").glob("*.py"),
+                          *(ROOT / "book" / "demos").glob("*.py")])
+
+
+@pytest.mark.parametrize("path", TASK_MODULES + LIBRARY_MODULES,
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_grader_messages_and_docstrings_prefix_source_numbers(path):
+    # Case labels, titles and hints reach the student's feedback, and docstrings reach
+    # help(), so they follow the same rule.
     strings = [node.value for node in ast.walk(ast.parse(path.read_text()))
                if isinstance(node, ast.Constant) and isinstance(node.value, str)]
     assert not unprefixed("\n".join(strings)), path.stem

@@ -119,14 +119,35 @@ def test_gimbal_scene_at_the_lock(rng):
     assert values["gimbal lock (rotlib.is_gimbal_locked)"] == "no"
 
 
+def test_gimbal_step_through_shows_the_frame_after_each_turn_near_the_lock():
+    demo = demos.gimbal_lock()
+    angles = (30, 89.9, -40)
+    stages = demos.euler_stages("ZYX", angles)
+    for step in range(4):
+        panels, rows, summary = demo.scene(alpha=30, beta=89.9, gamma=-40, step=str(step))
+        (solid,) = [R for R, _, reference, _ in panels[0]["frames"] if not reference]
+        np.testing.assert_allclose(solid, stages[step], atol=1e-15)
+        matrices = [(label, value) for label, kind, value in rows if kind == "matrix"]
+        # Before the last turn the partial product is printed above the whole R.
+        assert len(matrices) == (1 if step == 3 else 2)
+        np.testing.assert_allclose(matrices[-1][1], stages[3], atol=1e-15)
+        if step < 3:
+            label, value = matrices[0]
+            assert label.endswith(f"{demos.euler.partial_product('ZYX', step)} =")
+            np.testing.assert_allclose(value, stages[step], atol=1e-15)
+            assert f"({step} of 3 turns)" in panels[0]["title"]
+        # The rotation axes and rotlib's answer do not depend on how many turns are shown.
+        assert rows_by_label(rows)["angle between the 1st and 3rd axes"] == pytest.approx(0.1)
+
+
 def test_gimbal_table_holds_rotlibs_answer_for_every_triple(rng):
     demo = demos.gimbal_lock()
     tables = demo.site_data()["tables"]
-    alpha, beta, gamma = demo.controls
+    alpha, beta, gamma = demo.controls[:3]
     # Every triple at β = ±90° is stored, and only those.
     assert {int(j) for j in tables["locked"]} == {beta.index(90), beta.index(-90)}
     for _ in range(300):
-        i, j, k = (rng.integers(c.values.size) for c in demo.controls)
+        i, j, k = (rng.integers(c.values.size) for c in (alpha, beta, gamma))
         angles = [alpha.values[i], beta.values[j], gamma.values[k]]
         R = rl.euler_to_matrix(angles, "ZYX", degrees=True)
         lock = tables["locked"].get(str(j))
@@ -138,7 +159,7 @@ def test_gimbal_table_holds_rotlibs_answer_for_every_triple(rng):
 
 
 def test_gimbal_sliders_turn_all_the_way_and_step_finely_near_the_lock():
-    alpha, beta, gamma = demos.gimbal_lock().controls
+    alpha, beta, gamma, _ = demos.gimbal_lock().controls
     for control in (alpha, gamma):
         assert (control.values[0], control.values[-1]) == (-180, 180)
     steps = np.diff(beta.values)
