@@ -2,7 +2,10 @@
 
 * drops the theme's Font Awesome script (1.5 MB, on every page): the theme's
   style sheet already draws the same icons from the Font Awesome web font
-  (``templates/static/webpack-macros.html``);
+  (``templates/static/webpack-macros.html``), and runs the theme's own script
+  once the page has been drawn, so that its first read of the layout does not
+  pull the first style pass of the whole page into its task (the longest task
+  at 4x CPU on the heaviest pages);
 * cuts that web font (156 kB, fetched by every page) down to the icons the
   site shows: those named in its pages and scripts;
 * lets the browser fetch a page's figures only as the reader nears them
